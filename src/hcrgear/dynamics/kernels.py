@@ -77,6 +77,7 @@ Springer (RK4, sec. II.1; dense output and discontinuities, sec. II.6).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -748,7 +749,7 @@ PAIRS_PASS_SLOTS = 6
 with :func:`pairs_step`."""
 
 PAIRS_LANES = 16
-"""Lanes of a block of the pairs batch kernel (:func:`_pairs_lanes_tabulated`), a constant of its
+"""Lanes of a block of the pairs batch kernel (:func:`_pairs_tabulated`), a constant of its
 vectorised pass. Its lane step tables take ``8 n (7 + 9 S) PAIRS_LANES`` bytes (0.57 MB at 3 slots and
 130 steps), within the L2 cache of a core."""
 
@@ -763,7 +764,7 @@ def pairs_lane_rows(slots):
 def pairs_lane_table(buf, c, b, slots, out, l):
     """Everything the vectorised pass of :func:`pairs_lanes` reads at a step, for lane ``l``
     (``buf[:, :, l]`` its pairs step table, :func:`pair_step_table`) into ``out[j, row * lanes + l]``
-    (``lanes = buf.shape[2]``; the layout :func:`_pairs_pass` reads).
+    (``lanes = buf.shape[2]``; the layout :func:`_pairs_tabulated` reads).
 
     Away from a tie (``x = b + e_j(0)`` for an engaged-or-not slot, or ``x = -b``) the engaged slots
     at the start of a step are ``{j : x > b + e_j(0)}`` (:func:`pairs_branch`): the first ``m`` slots
@@ -828,87 +829,6 @@ def pairs_lane_table(buf, c, b, slots, out, l):
         for q in range(4):
             out[j, (shared + q) * lanes + l] = a[q]
         out[j, (shared + 6) * lanes + l], out[j, (shared + 7) * lanes + l] = a[4], a[5]
-
-
-def _pairs_pass(slots: int, lanes: int):
-    """The vectorised pass of :func:`pairs_lanes` over the ``lanes`` lanes of one step, for ``slots``
-    pair slots. Both are constants here: the loops over the slots unroll, the loop over the lanes is
-    innermost, and every row of the lane step table ``steps[j, row * lanes + l]`` (:func:`pairs_lane_table`)
-    is a constant offset from the others (LLVM then checks one table against the lane arrays, not
-    each row: with a row stride known only at run time it gives up vectorising).
-
-    For every lane it counts the thresholds below ``x`` and takes the tabulated map of that count, or
-    of the coast branch (:func:`pairs_lane_table`): the weighted sum of every candidate with weight 1
-    for the one and 0 for the others (exact; no jump), applies it, and runs :func:`pairs_frozen`'s
-    kink tests with the same numbers. The frozen step's end is written over ``x, v``, the start into
-    ``xs, vs``, and ``flags`` set: 0 where the lane is far from every kink (its new state is then
-    :func:`pairs_step`'s bit for bit: same branch, map and tests, the sign of a zero aside), the bits
-    of the near kinks (:func:`pairs_frozen`) where it is near one (:func:`pairs_pieces` from the frozen
-    step, as :func:`pairs_step`), -1 where the step must be redone by :func:`pairs_step` from its start:
-    a state on a tie (``x = b + e_j(0)``, where :func:`pairs_branch` may engage the slot and the
-    branch need not be a count's; such a lane has a zero side distance and is always near) or not
-    finite. Returns the count of lanes flagged.
-    """
-    shared = 6 * slots - 1
-    base = 6 * slots + 7
-    sr = _LANE_SLOT_ROWS
-    coast_bit = float(1 << slots)
-
-    @njit(cache=True, fastmath=False)
-    def lane_pass(steps, j, x_, v_, xs, vs, bs, flags):
-        n_near = 0
-        for l in range(lanes):
-            x, v, b = x_[l], v_[l], bs[l]
-            h = steps[j, l]
-            coast = (x < -b) | ((x == -b) & (v < 0.0))
-            count = 0.0
-            tie = not (abs(x) < np.inf)
-            for i in range(slots):
-                t0 = steps[j, (base + sr * i) * lanes + l]
-                count += 1.0 if x > t0 else 0.0
-                tie = tie | (x == t0)
-            # the one map with weight 1 (the others: weight 0, exact zeros)
-            w = 0.0 if coast else (1.0 if count == 0.0 else 0.0)
-            a00, a10 = w, 0.0
-            a01, a11 = w * steps[j, lanes + l], w * steps[j, 2 * lanes + l]
-            p0, p1 = w * steps[j, 3 * lanes + l], w * steps[j, 4 * lanes + l]
-            for m in range(1, slots):
-                w = 0.0 if coast else (1.0 if count == m else 0.0)
-                r = (6 * m - 1) * lanes + l
-                a00 += w * steps[j, r]
-                a01 += w * steps[j, r + lanes]
-                a10 += w * steps[j, r + 2 * lanes]
-                a11 += w * steps[j, r + 3 * lanes]
-                p0 += w * steps[j, r + 4 * lanes]
-                p1 += w * steps[j, r + 5 * lanes]
-            w_all = 0.0 if coast else (1.0 if count == slots else 0.0)
-            w_coast = 1.0 if coast else 0.0
-            w = w_all + w_coast
-            r = shared * lanes + l
-            a00 += w * steps[j, r]
-            a01 += w * steps[j, r + lanes]
-            a10 += w * steps[j, r + 2 * lanes]
-            a11 += w * steps[j, r + 3 * lanes]
-            p0 += w_all * steps[j, r + 4 * lanes] + w_coast * steps[j, r + 6 * lanes]
-            p1 += w_all * steps[j, r + 5 * lanes] + w_coast * steps[j, r + 7 * lanes]
-            x1, v1 = apply_map(x, v, a00, a01, a10, a11, p0, p1)
-            m0, m1, dx = h * v, h * v1, x1 - x
-            bound = 0.25 * (abs(m0 - dx) + abs(m1 - dx))
-            sigma = -1.0 if coast else 1.0
-            far = (sigma * (x + b) > bound) & (sigma * (x1 + b) > bound)
-            bits = 0.0 if far or not (coast | (count == 0.0)) else coast_bit
-            for i in range(slots):
-                q = (base + sr * i) * lanes + l
-                t0, t1, band = steps[j, q], steps[j, q + lanes], bound + steps[j, q + 2 * lanes]
-                sigma = 1.0 if x > t0 else -1.0
-                far = (sigma * (x - t0) > band) & (sigma * (x1 - t1) > band)
-                bits += 0.0 if far or coast else float(1 << i)
-            x_[l], v_[l], xs[l], vs[l] = x1, v1, x, v
-            flags[l] = -1.0 if tie else bits
-            n_near += (bits != 0.0) | tie
-        return n_near
-
-    return lane_pass
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -1079,26 +999,6 @@ def _pairs_lanes_stepwise(tables, c, b, x0, v0, schedule, continuation, width, t
                     final[items[l], 1] = v[l]
 
 
-_PASS_1, _PASS_2, _PASS_3, _PASS_4, _PASS_5, _PASS_6 = (_pairs_pass(s, PAIRS_LANES)
-                                                        for s in range(1, PAIRS_PASS_SLOTS + 1))
-
-
-@njit(cache=True, fastmath=False)
-def _pairs_pass_step(slots, steps, j, x, v, xs, vs, bb, flags):
-    """The vectorised pass of :func:`_pairs_pass` for ``slots`` (1 to :data:`PAIRS_PASS_SLOTS`)."""
-    if slots == 1:
-        return _PASS_1(steps, j, x, v, xs, vs, bb, flags)
-    if slots == 2:
-        return _PASS_2(steps, j, x, v, xs, vs, bb, flags)
-    if slots == 3:
-        return _PASS_3(steps, j, x, v, xs, vs, bb, flags)
-    if slots == 4:
-        return _PASS_4(steps, j, x, v, xs, vs, bb, flags)
-    if slots == 5:
-        return _PASS_5(steps, j, x, v, xs, vs, bb, flags)
-    return _PASS_6(steps, j, x, v, xs, vs, bb, flags)
-
-
 @njit(cache=True, fastmath=False)
 def _pairs_idle(buf, steps, l, slots):
     """Lane ``l`` idle: zero-length steps out of contact (identity maps; its state stays finite)."""
@@ -1108,82 +1008,163 @@ def _pairs_idle(buf, steps, l, slots):
     pairs_lane_table(buf, 0.0, 1.0, slots, steps, l)
 
 
-@njit(cache=True, fastmath=False, parallel=True)
-def _pairs_lanes_tabulated(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare,
-                           final, status):
-    """:func:`pairs_lanes` in blocks of :data:`PAIRS_LANES` lanes, each step one vectorised pass
-    (:func:`_pairs_pass` over the tables of :func:`pairs_lane_table`, made at item load), then the few
-    near lanes cut at their kinks by :func:`pairs_pieces` (or, on a tie, redone by :func:`pairs_step`). An idle lane sits at rest in its dead
-    zone (``b = 1``), far from every kink."""
-    n_lanes, n_stages = schedule.shape
-    rows, n = tables.shape[1], tables.shape[2]
-    slots = (rows - _ROWS) // _SLOT_ROWS
+@functools.lru_cache(maxsize=None)
+def _pairs_tabulated(slots: int):
+    """The block kernel of :func:`pairs_lanes` for ``slots`` pair slots (1 to :data:`PAIRS_PASS_SLOTS`),
+    made (and compiled, or loaded from numba's cache) for the slot counts that are used only.
+
+    The lanes run in blocks of :data:`PAIRS_LANES`; every step is one vectorised pass over the lanes
+    of a block, then the few near lanes are cut at their kinks by :func:`pairs_pieces` (or, on a tie,
+    redone by :func:`pairs_step`). An idle lane sits at rest in its dead zone (``b = 1``), far from
+    every kink.
+
+    The pass reads the lane step tables of :func:`pairs_lane_table`, made at item load. The slot count
+    and the lane count are constants here: the loops over the slots unroll, the loop over the lanes is
+    innermost, and every row of the lane step table ``steps[j, row * lanes + l]`` is a constant offset
+    from the others (LLVM then checks one table against the lane arrays, not each row: with a row
+    stride known only at run time it gives up vectorising). The pass is written in the block loop
+    itself: called as a function of its eight arrays at every step it cost about as much again.
+
+    For every lane the pass counts the thresholds below ``x`` and takes the tabulated map of that
+    count, or of the coast branch (:func:`pairs_lane_table`): the weighted sum of every candidate with
+    weight 1 for the one and 0 for the others (exact; no jump), applies it, and runs
+    :func:`pairs_frozen`'s kink tests with the same numbers. The frozen step's end is written over
+    ``x, v``, the start into ``xs, vs``, and ``flags`` set: 0 where the lane is far from every kink (its
+    new state is then :func:`pairs_step`'s bit for bit: same branch, map and tests, the sign of a zero
+    aside), the bits of the near kinks (:func:`pairs_frozen`) where it is near one
+    (:func:`pairs_pieces` from the frozen step, as :func:`pairs_step`), -1 where the step must be
+    redone by :func:`pairs_step` from its start: a state on a tie (``x = b + e_j(0)``, where
+    :func:`pairs_branch` may engage the slot and the branch need not be a count's; such a lane has a
+    zero side distance and is always near) or not finite.
+    """
     lanes = PAIRS_LANES
-    n_blocks = (n_lanes + lanes - 1) // lanes
-    for blk in prange(n_blocks):
-        # buf[row, step, lane] with a lane's step column contiguous: the near lanes read it whole
-        buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
-        steps = np.zeros((n, pairs_lane_rows(slots) * lanes))
-        maps = np.zeros((6, n, lanes))
-        keys = np.full((n, lanes), -1, dtype=np.int64)
-        cb = np.zeros(lanes)
-        bb = np.ones(lanes)
-        x = np.zeros(lanes)
-        v = np.zeros(lanes)
-        xs = np.zeros(lanes)
-        vs = np.zeros(lanes)
-        flags = np.zeros(lanes)
-        unused = np.empty((2, 2))
-        items = np.full(lanes, -1)
-        for s in range(n_stages):
-            for l in range(lanes):
-                lane = blk * lanes + l
-                item = schedule[lane, s] if lane < n_lanes else -1
-                items[l] = item
-                keys[:, l] = -1
-                if item >= 0:
-                    for r in range(rows):
-                        for j in range(n):
-                            buf[r, j, l] = tables[item, r, j]
-                    cb[l] = c[item]
-                    bb[l] = b[item]
-                    pairs_lane_table(buf, cb[l], bb[l], slots, steps, l)
-                    if s == 0 or not continuation:
-                        x[l] = x0[item]
-                        v[l] = v0[item]
-                else:
-                    bb[l] = 1.0
-                    _pairs_idle(buf, steps, l, slots)
-                    x[l] = 0.0
-                    v[l] = 0.0
-            for p in range(transient + periods):
-                if p >= transient:
-                    for l in range(lanes):
-                        if items[l] >= 0:
-                            poincare[items[l], p - transient, 0] = x[l]
-                            poincare[items[l], p - transient, 1] = v[l]
-                for j in range(n):
-                    if _pairs_pass_step(slots, steps, j, x, v, xs, vs, bb, flags):
-                        for l in range(lanes):
-                            if flags[l] > 0.0:
-                                x[l], v[l] = pairs_pieces(xs[l], vs[l], x[l], v[l], 1.0, 0.0, 0.0, 1.0, cb[l], bb[l],
-                                                          buf, j, l, slots, unused, False, int(flags[l]))
-                            elif flags[l] < 0.0:
-                                x[l], v[l] = pairs_step(xs[l], vs[l], cb[l], bb[l], buf, j, l, slots, maps, keys,
-                                                        unused, False)
+    shared = 6 * slots - 1
+    base = 6 * slots + 7
+    sr = _LANE_SLOT_ROWS
+    coast_bit = float(1 << slots)
+    lane_rows = pairs_lane_rows(slots)
+
+    @njit(cache=True, fastmath=False, parallel=True)
+    def kernel(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status):
+        n_lanes, n_stages = schedule.shape
+        rows, n = tables.shape[1], tables.shape[2]
+        n_blocks = (n_lanes + lanes - 1) // lanes
+        for blk in prange(n_blocks):
+            # buf[row, step, lane] with a lane's step column contiguous: the near lanes read it whole
+            buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
+            steps = np.zeros((n, lane_rows * lanes))
+            maps = np.zeros((6, n, lanes))
+            keys = np.full((n, lanes), -1, dtype=np.int64)
+            cb = np.zeros(lanes)
+            bb = np.ones(lanes)
+            x_ = np.zeros(lanes)
+            v_ = np.zeros(lanes)
+            xs = np.zeros(lanes)
+            vs = np.zeros(lanes)
+            flags = np.zeros(lanes)
+            unused = np.empty((2, 2))
+            items = np.full(lanes, -1)
+            for s in range(n_stages):
                 for l in range(lanes):
-                    if items[l] >= 0 and not (abs(x[l]) < bound and abs(v[l]) < bound):
-                        status[items[l]] = p
-                        items[l] = -1
+                    lane = blk * lanes + l
+                    item = schedule[lane, s] if lane < n_lanes else -1
+                    items[l] = item
+                    keys[:, l] = -1
+                    if item >= 0:
+                        for r in range(rows):
+                            for j in range(n):
+                                buf[r, j, l] = tables[item, r, j]
+                        cb[l] = c[item]
+                        bb[l] = b[item]
+                        pairs_lane_table(buf, cb[l], bb[l], slots, steps, l)
+                        if s == 0 or not continuation:
+                            x_[l] = x0[item]
+                            v_[l] = v0[item]
+                    else:
                         bb[l] = 1.0
                         _pairs_idle(buf, steps, l, slots)
-                        keys[:, l] = -1
-                        x[l] = 0.0
-                        v[l] = 0.0
-            for l in range(lanes):
-                if items[l] >= 0:
-                    final[items[l], 0] = x[l]
-                    final[items[l], 1] = v[l]
+                        x_[l] = 0.0
+                        v_[l] = 0.0
+                for p in range(transient + periods):
+                    if p >= transient:
+                        for l in range(lanes):
+                            if items[l] >= 0:
+                                poincare[items[l], p - transient, 0] = x_[l]
+                                poincare[items[l], p - transient, 1] = v_[l]
+                    for j in range(n):
+                        n_near = 0
+                        for l in range(lanes):
+                            x, v, bl = x_[l], v_[l], bb[l]
+                            h = steps[j, l]
+                            coast = (x < -bl) | ((x == -bl) & (v < 0.0))
+                            count = 0.0
+                            tie = not (abs(x) < np.inf)
+                            for i in range(slots):
+                                t0 = steps[j, (base + sr * i) * lanes + l]
+                                count += 1.0 if x > t0 else 0.0
+                                tie = tie | (x == t0)
+                            # the one map with weight 1 (the others: weight 0, exact zeros)
+                            w = 0.0 if coast else (1.0 if count == 0.0 else 0.0)
+                            a00, a10 = w, 0.0
+                            a01, a11 = w * steps[j, lanes + l], w * steps[j, 2 * lanes + l]
+                            p0, p1 = w * steps[j, 3 * lanes + l], w * steps[j, 4 * lanes + l]
+                            for m in range(1, slots):
+                                w = 0.0 if coast else (1.0 if count == m else 0.0)
+                                r = (6 * m - 1) * lanes + l
+                                a00 += w * steps[j, r]
+                                a01 += w * steps[j, r + lanes]
+                                a10 += w * steps[j, r + 2 * lanes]
+                                a11 += w * steps[j, r + 3 * lanes]
+                                p0 += w * steps[j, r + 4 * lanes]
+                                p1 += w * steps[j, r + 5 * lanes]
+                            w_all = 0.0 if coast else (1.0 if count == slots else 0.0)
+                            w_coast = 1.0 if coast else 0.0
+                            w = w_all + w_coast
+                            r = shared * lanes + l
+                            a00 += w * steps[j, r]
+                            a01 += w * steps[j, r + lanes]
+                            a10 += w * steps[j, r + 2 * lanes]
+                            a11 += w * steps[j, r + 3 * lanes]
+                            p0 += w_all * steps[j, r + 4 * lanes] + w_coast * steps[j, r + 6 * lanes]
+                            p1 += w_all * steps[j, r + 5 * lanes] + w_coast * steps[j, r + 7 * lanes]
+                            x1, v1 = apply_map(x, v, a00, a01, a10, a11, p0, p1)
+                            m0, m1, dx = h * v, h * v1, x1 - x
+                            reach = 0.25 * (abs(m0 - dx) + abs(m1 - dx))
+                            sigma = -1.0 if coast else 1.0
+                            far = (sigma * (x + bl) > reach) & (sigma * (x1 + bl) > reach)
+                            bits = 0.0 if far or not (coast | (count == 0.0)) else coast_bit
+                            for i in range(slots):
+                                q = (base + sr * i) * lanes + l
+                                t0, t1, band = steps[j, q], steps[j, q + lanes], reach + steps[j, q + 2 * lanes]
+                                sigma = 1.0 if x > t0 else -1.0
+                                far = (sigma * (x - t0) > band) & (sigma * (x1 - t1) > band)
+                                bits += 0.0 if far or coast else float(1 << i)
+                            x_[l], v_[l], xs[l], vs[l] = x1, v1, x, v
+                            flags[l] = -1.0 if tie else bits
+                            n_near += (bits != 0.0) | tie
+                        if n_near:
+                            for l in range(lanes):
+                                if flags[l] > 0.0:
+                                    x_[l], v_[l] = pairs_pieces(xs[l], vs[l], x_[l], v_[l], 1.0, 0.0, 0.0, 1.0, cb[l],
+                                                                bb[l], buf, j, l, slots, unused, False, int(flags[l]))
+                                elif flags[l] < 0.0:
+                                    x_[l], v_[l] = pairs_step(xs[l], vs[l], cb[l], bb[l], buf, j, l, slots, maps, keys,
+                                                              unused, False)
+                    for l in range(lanes):
+                        if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
+                            status[items[l]] = p
+                            items[l] = -1
+                            bb[l] = 1.0
+                            _pairs_idle(buf, steps, l, slots)
+                            keys[:, l] = -1
+                            x_[l] = 0.0
+                            v_[l] = 0.0
+                for l in range(lanes):
+                    if items[l] >= 0:
+                        final[items[l], 0] = x_[l]
+                        final[items[l], 1] = v_[l]
+
+    return kernel
 
 
 def pairs_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, periods, bound, poincare, final,
@@ -1191,15 +1172,15 @@ def pairs_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, 
     """:func:`rk4_lanes` for the pairs model (``tables[item]`` from :func:`pair_step_table`).
 
     With enough lanes to give every thread a full block of :data:`PAIRS_LANES` and at most
-    :data:`PAIRS_PASS_SLOTS` slots the lanes run in such blocks (:func:`_pairs_lanes_tabulated`: every
+    :data:`PAIRS_PASS_SLOTS` slots the lanes run in such blocks (:func:`_pairs_tabulated`: every
     branch's step map tabulated at item load, one vectorised pass per step); otherwise (a few
     continuation chains: one block would leave the other cores idle) every lane is stepped by
     :func:`pairs_step` in ``width``-lane blocks (:func:`_pairs_lanes_stepwise`). Either way each lane
     is :func:`pairs_trajectory` bit for bit.
     """
     if schedule.shape[0] >= PAIRS_LANES * get_num_threads() and table_slots(tables) <= PAIRS_PASS_SLOTS:
-        _pairs_lanes_tabulated(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare,
-                               final, status)
+        _pairs_tabulated(table_slots(tables))(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound,
+                                              poincare, final, status)
     else:
         _pairs_lanes_stepwise(tables, c, b, x0, v0, schedule, continuation, width, transient, periods, bound,
                               poincare, final, status)
