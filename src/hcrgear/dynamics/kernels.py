@@ -79,6 +79,7 @@ from __future__ import annotations
 
 import functools
 import math
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from numba import get_num_threads, njit, prange
@@ -1008,22 +1009,30 @@ def _pairs_idle(buf, steps, l, slots):
     pairs_lane_table(buf, 0.0, 1.0, slots, steps, l)
 
 
+_pairs_pieces_inline = njit(cache=True, fastmath=False, inline="always")(pairs_pieces.py_func)
+
+
 @functools.lru_cache(maxsize=None)
 def _pairs_tabulated(slots: int):
     """The block kernel of :func:`pairs_lanes` for ``slots`` pair slots (1 to :data:`PAIRS_PASS_SLOTS`),
     made (and compiled, or loaded from numba's cache) for the slot counts that are used only.
 
-    The lanes run in blocks of :data:`PAIRS_LANES`; every step is one vectorised pass over the lanes
-    of a block, then the few near lanes are cut at their kinks by :func:`pairs_pieces` (or, on a tie,
-    redone by :func:`pairs_step`). An idle lane sits at rest in its dead zone (``b = 1``), far from
-    every kink.
+    The lanes run in blocks of :data:`PAIRS_LANES` (the blocks ``first, first + stride, ...``: the
+    kernel releases the GIL, and :func:`pairs_lanes` runs one share in each thread); every step is one
+    vectorised pass over the lanes of a block, then the few near lanes are cut at their kinks by
+    :func:`pairs_pieces`, inlined (or, on a tie, redone by :func:`pairs_step`). An idle lane sits at
+    rest in its dead zone (``b = 1``), far from every kink.
+
+    Written in the kernel, with the slot count a constant, the pass and the cut take half the time
+    they take as calls (the near lanes' calls of :func:`pairs_pieces` were half the batch's time).
+    Numba's parallel loop would compile this kernel in twice the time (about 150 s against 75 s on
+    a cold cache, on the 2-core machine), hence the threads.
 
     The pass reads the lane step tables of :func:`pairs_lane_table`, made at item load. The slot count
     and the lane count are constants here: the loops over the slots unroll, the loop over the lanes is
     innermost, and every row of the lane step table ``steps[j, row * lanes + l]`` is a constant offset
     from the others (LLVM then checks one table against the lane arrays, not each row: with a row
-    stride known only at run time it gives up vectorising). The pass is written in the block loop
-    itself: called as a function of its eight arrays at every step it cost about as much again.
+    stride known only at run time it gives up vectorising).
 
     For every lane the pass counts the thresholds below ``x`` and takes the tabulated map of that
     count, or of the coast branch (:func:`pairs_lane_table`): the weighted sum of every candidate with
@@ -1044,12 +1053,13 @@ def _pairs_tabulated(slots: int):
     coast_bit = float(1 << slots)
     lane_rows = pairs_lane_rows(slots)
 
-    @njit(cache=True, fastmath=False, parallel=True)
-    def kernel(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status):
+    @njit(cache=True, fastmath=False, nogil=True)
+    def kernel(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status,
+               first, stride):
         n_lanes, n_stages = schedule.shape
         rows, n = tables.shape[1], tables.shape[2]
         n_blocks = (n_lanes + lanes - 1) // lanes
-        for blk in prange(n_blocks):
+        for blk in range(first, n_blocks, stride):
             # buf[row, step, lane] with a lane's step column contiguous: the near lanes read it whole
             buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
             steps = np.zeros((n, lane_rows * lanes))
@@ -1145,8 +1155,9 @@ def _pairs_tabulated(slots: int):
                         if n_near:
                             for l in range(lanes):
                                 if flags[l] > 0.0:
-                                    x_[l], v_[l] = pairs_pieces(xs[l], vs[l], x_[l], v_[l], 1.0, 0.0, 0.0, 1.0, cb[l],
-                                                                bb[l], buf, j, l, slots, unused, False, int(flags[l]))
+                                    x_[l], v_[l] = _pairs_pieces_inline(xs[l], vs[l], x_[l], v_[l], 1.0, 0.0, 0.0, 1.0,
+                                                                        cb[l], bb[l], buf, j, l, slots, unused, False,
+                                                                        int(flags[l]))
                                 elif flags[l] < 0.0:
                                     x_[l], v_[l] = pairs_step(xs[l], vs[l], cb[l], bb[l], buf, j, l, slots, maps, keys,
                                                               unused, False)
@@ -1173,14 +1184,18 @@ def pairs_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, 
 
     With enough lanes to give every thread a full block of :data:`PAIRS_LANES` and at most
     :data:`PAIRS_PASS_SLOTS` slots the lanes run in such blocks (:func:`_pairs_tabulated`: every
-    branch's step map tabulated at item load, one vectorised pass per step); otherwise (a few
+    branch's step map tabulated at item load, one vectorised pass per step; the blocks shared among
+    numba's thread count of threads); otherwise (a few
     continuation chains: one block would leave the other cores idle) every lane is stepped by
     :func:`pairs_step` in ``width``-lane blocks (:func:`_pairs_lanes_stepwise`). Either way each lane
     is :func:`pairs_trajectory` bit for bit.
     """
-    if schedule.shape[0] >= PAIRS_LANES * get_num_threads() and table_slots(tables) <= PAIRS_PASS_SLOTS:
-        _pairs_tabulated(table_slots(tables))(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound,
-                                              poincare, final, status)
+    threads = get_num_threads()
+    if schedule.shape[0] >= PAIRS_LANES * threads and table_slots(tables) <= PAIRS_PASS_SLOTS:
+        kernel = _pairs_tabulated(table_slots(tables))
+        args = (tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status)
+        with ThreadPoolExecutor(threads) as pool:  # the items of the shares are disjoint
+            list(pool.map(lambda first: kernel(*args, first, threads), range(threads)))
     else:
         _pairs_lanes_stepwise(tables, c, b, x0, v0, schedule, continuation, width, transient, periods, bound,
                               poincare, final, status)
