@@ -64,6 +64,7 @@ Springer.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Sequence
@@ -79,7 +80,12 @@ from ..dynamics.integrate import (
     per_item,
     static_equilibria,
 )
-from ..dynamics.kernels import DIVERGENCE_BOUND, pairs_step, seed_step, table_slots
+from ..dynamics.kernels import (
+    DIVERGENCE_BOUND,
+    pairs_step_inlined,
+    seed_step,
+    table_slots,
+)
 from ..dynamics.parameters import DynamicParameters
 from ..errors import DivergenceError, ParameterError
 from ..gears.periodic import PairMesh, PeriodicStiffness
@@ -236,22 +242,28 @@ def _gear_advance(state, tangent, table, coefficients, logs, accumulate, maps, k
     _end_of_period(tangent, growth, logs, accumulate)
 
 
-@njit(_ADVANCE, cache=True, fastmath=False)
-def _pairs_advance(state, tangent, table, coefficients, logs, accumulate, maps, keys):
-    """One mesh period of the pairs mesh model with its two tangent vectors (table:
-    :func:`hcrgear.dynamics.kernels.pair_step_table`); the step maps are kept in ``maps, keys`` from one
-    period to the next, as the batch kernel keeps them (each map is computed by the same call, so the
-    state is the batch kernel's bit for bit)."""
-    c, b = coefficients[0], coefficients[1]
-    slots = (table.shape[0] - 7) // 6
-    buf = table.reshape((table.shape[0], table.shape[1], 1))
-    x, v = state[0], state[1]
-    growth = np.ones(2)
-    for j in range(table.shape[1]):
-        x, v = pairs_step(x, v, c, b, buf, j, 0, slots, maps, keys, tangent, True)
-        _within_period(j, tangent, growth, logs, accumulate)
-    state[0], state[1] = x, v
-    _end_of_period(tangent, growth, logs, accumulate)
+@functools.cache
+def _pairs_advance(slots: int):
+    """One mesh period of the pairs mesh model with its two tangent vectors, for ``slots`` pair slots
+    (table: :func:`hcrgear.dynamics.kernels.pair_step_table`), made (and compiled, or loaded from
+    numba's cache) for the slot counts that are used: with the slot count a constant, the step and its
+    cut at the kinks are inlined and their loops over the slots unroll. The step maps are kept in
+    ``maps, keys`` from one period to the next, as the batch kernel keeps them (each map is computed by
+    the same call, so the state is the batch kernel's bit for bit)."""
+
+    @njit(_ADVANCE, cache=True, fastmath=False)
+    def advance(state, tangent, table, coefficients, logs, accumulate, maps, keys):
+        c, b = coefficients[0], coefficients[1]
+        buf = table.reshape((table.shape[0], table.shape[1], 1))
+        x, v = state[0], state[1]
+        growth = np.ones(2)
+        for j in range(table.shape[1]):
+            x, v = pairs_step_inlined(x, v, c, b, buf, j, 0, slots, maps, keys, tangent, True)
+            _within_period(j, tangent, growth, logs, accumulate)
+        state[0], state[1] = x, v
+        _end_of_period(tangent, growth, logs, accumulate)
+
+    return advance
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -364,7 +376,8 @@ def lyapunov_batch(
     coefficients = np.array([[2.0 * p.damping_ratio, p.half_backlash] for p in params_list])
     logs = np.zeros((n_items, 2))
     status = np.full(n_items, -1, dtype=np.int64)
-    advance = _pairs_advance if table_slots(tables) else _gear_advance
+    slots = table_slots(tables)
+    advance = _pairs_advance(slots) if slots else _gear_advance
     sections = np.empty((n_items, periods if record_section else 0, 2))
     _benettin_batch(advance, tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs, status,
                     sections)

@@ -709,6 +709,23 @@ def pairs_step(x, v, c, b, buf, j, l, slots, maps, keys, tangent, with_tangent):
     return x1, v1
 
 
+_pairs_pieces_inline = njit(cache=True, fastmath=False, inline="always")(pairs_pieces.py_func)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def pairs_step_inlined(x, v, c, b, buf, j, l, slots, maps, keys, tangent, with_tangent):
+    """:func:`pairs_step` with :func:`pairs_pieces` inlined as well: for the kernels whose slot count is
+    a constant (:func:`_pairs_tabulated`, the per-slot Lyapunov periods), where the cut's loops over
+    the slots then unroll; the same numbers."""
+    x1, v1, near, a00, a01, a10, a11 = pairs_frozen(x, v, c, b, buf, j, l, slots, maps, keys)
+    if near:
+        return _pairs_pieces_inline(x, v, x1, v1, a00, a01, a10, a11, c, b, buf, j, l, slots, tangent,
+                                    with_tangent, near)
+    if with_tangent:
+        tangent_map(tangent, a00, a01, a10, a11)
+    return x1, v1
+
+
 @njit(cache=True, fastmath=False, nogil=True)
 def pairs_trajectory(table, c, b, x, v, transient, periods, record_all, bound, out_x, out_v):
     """:func:`rk4_trajectory` for the pairs model (``table`` from :func:`pair_step_table`)."""
@@ -1009,10 +1026,7 @@ def _pairs_idle(buf, steps, l, slots):
     pairs_lane_table(buf, 0.0, 1.0, slots, steps, l)
 
 
-_pairs_pieces_inline = njit(cache=True, fastmath=False, inline="always")(pairs_pieces.py_func)
-
-
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _pairs_tabulated(slots: int):
     """The block kernel of :func:`pairs_lanes` for ``slots`` pair slots (1 to :data:`PAIRS_PASS_SLOTS`),
     made (and compiled, or loaded from numba's cache) for the slot counts that are used only.

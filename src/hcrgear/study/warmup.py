@@ -20,7 +20,7 @@ _PACKAGE = Path(__file__).resolve().parent.parent
 KERNELS = (("dynamics", "kernels.rk4_lanes"), ("dynamics", "kernels.rk4_trajectory"),
            ("dynamics", "kernels._pairs_lanes_stepwise"), ("dynamics", "kernels.pairs_trajectory"),
            ("analysis", "lyapunov._benettin_batch"), ("analysis", "lyapunov._benettin"),
-           ("analysis", "lyapunov._pairs_advance"), ("analysis", "poincare._leaders"))
+           ("analysis", "lyapunov._pairs_advance.locals.advance"), ("analysis", "poincare._leaders"))
 """(subpackage, module.function) of the kernels a study compiles (their cache index files are checked)."""
 
 
