@@ -35,7 +35,9 @@ def compile_kernels() -> None:
     For each mesh model, a continued bifurcation diagram (the batched RK4 lanes and the batched
     Lyapunov exponents) and one verdict (the single-trajectory RK4, the Benettin exponents, the
     Poincare clusters) with 100 mesh periods of 16 steps: the types are those of the study, so that the
-    compiled signatures are the ones it loads.
+    compiled signatures are the ones it loads. The pair mesh has three slots, the slot count of every
+    pair with a contact ratio between 2 and 3 (the high-contact-ratio pairs hcrgear is for): the pairs
+    model's Lyapunov periods are compiled per slot count.
     """
     from ..analysis.bifurcation import bifurcation_diagram
     from ..analysis.verdict import classify
@@ -43,7 +45,8 @@ def compile_kernels() -> None:
     from ..gears.periodic import PairMesh, PeriodicStiffness
 
     seed = PeriodicStiffness.constant(1.0)
-    pairs = PairMesh(stiffness=(seed,), separation=(PeriodicStiffness.constant(0.0),))
+    pairs = PairMesh(stiffness=(PeriodicStiffness.constant(1.0 / 3.0),) * 3,
+                     separation=(PeriodicStiffness.constant(0.0),) * 3)
     base = DynamicParameters()
     for stiffness in (seed, pairs):
         bifurcation_diagram(stiffness, base, "frequency", [0.9, 1.1], periods=100, transient_periods=0,
