@@ -1199,10 +1199,10 @@ def pairs_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, 
     With enough lanes to give every thread a full block of :data:`PAIRS_LANES` and at most
     :data:`PAIRS_PASS_SLOTS` slots the lanes run in such blocks (:func:`_pairs_tabulated`: every
     branch's step map tabulated at item load, one vectorised pass per step; the blocks shared among
-    numba's thread count of threads); otherwise (a few
-    continuation chains: one block would leave the other cores idle) every lane is stepped by
-    :func:`pairs_step` in ``width``-lane blocks (:func:`_pairs_lanes_stepwise`). Either way each lane
-    is :func:`pairs_trajectory` bit for bit.
+    numba's number of threads, one share per Python thread); otherwise (a few continuation chains: one
+    block would leave the other cores idle) every lane is stepped by :func:`pairs_step` in
+    ``width``-lane blocks (:func:`_pairs_lanes_stepwise`). Either way each lane is
+    :func:`pairs_trajectory` bit for bit.
     """
     threads = get_num_threads()
     if schedule.shape[0] >= PAIRS_LANES * threads and table_slots(tables) <= PAIRS_PASS_SLOTS:
