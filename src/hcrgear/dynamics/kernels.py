@@ -1048,13 +1048,13 @@ def _pairs_tabulated(slots: int):
     from the others (LLVM then checks one table against the lane arrays, not each row: with a row
     stride known only at run time it gives up vectorising).
 
-    For every lane the pass counts the thresholds below ``x`` and takes the tabulated map of that
-    count, or of the coast branch (:func:`pairs_lane_table`): the weighted sum of every candidate with
-    weight 1 for the one and 0 for the others (exact; no jump), applies it, and runs
-    :func:`pairs_frozen`'s kink tests with the same numbers. The frozen step's end is written over
-    ``x, v``, the start into ``xs, vs``, and ``flags`` set: 0 where the lane is far from every kink (its
-    new state is then :func:`pairs_step`'s bit for bit: same branch, map and tests, the sign of a zero
-    aside), the bits of the near kinks (:func:`pairs_frozen`) where it is near one
+    For every lane the pass counts the thresholds below ``x``; the branch is that count's, or the coast
+    branch (:func:`pairs_lane_table`). It applies every branch's tabulated map to the state and selects
+    the step of the lane's branch (no jump: selecting the loaded map numbers instead would make LLVM
+    gather them, and the pass would not vectorise), then runs :func:`pairs_frozen`'s kink tests with
+    the same numbers. The frozen step's end is written over ``x, v``, the start into ``xs, vs``, and
+    ``flags`` set: 0 where the lane is far from every kink (its new state is then :func:`pairs_step`'s
+    bit for bit: same branch, map, arithmetic and tests), the bits of the near kinks (:func:`pairs_frozen`) where it is near one
     (:func:`pairs_pieces` from the frozen step, as :func:`pairs_step`), -1 where the step must be
     redone by :func:`pairs_step` from its start: a state on a tie (``x = b + e_j(0)``, where
     :func:`pairs_branch` may engage the slot and the branch need not be a count's; such a lane has a
@@ -1127,31 +1127,24 @@ def _pairs_tabulated(slots: int):
                                 t0 = steps[j, (base + sr * i) * lanes + l]
                                 count += 1.0 if x > t0 else 0.0
                                 tie = tie | (x == t0)
-                            # the one map with weight 1 (the others: weight 0, exact zeros)
-                            w = 0.0 if coast else (1.0 if count == 0.0 else 0.0)
-                            a00, a10 = w, 0.0
-                            a01, a11 = w * steps[j, lanes + l], w * steps[j, 2 * lanes + l]
-                            p0, p1 = w * steps[j, 3 * lanes + l], w * steps[j, 4 * lanes + l]
+                            # every branch's step, then the lane's one selected (a selection of the loaded map
+                            # numbers would be a gather, and the pass would not vectorise)
+                            r = lanes + l
+                            x1, v1 = apply_map(x, v, 1.0, steps[j, r], 0.0, steps[j, r + lanes], steps[j, r + 2 * lanes],
+                                               steps[j, r + 3 * lanes])
                             for m in range(1, slots):
-                                w = 0.0 if coast else (1.0 if count == m else 0.0)
                                 r = (6 * m - 1) * lanes + l
-                                a00 += w * steps[j, r]
-                                a01 += w * steps[j, r + lanes]
-                                a10 += w * steps[j, r + 2 * lanes]
-                                a11 += w * steps[j, r + 3 * lanes]
-                                p0 += w * steps[j, r + 4 * lanes]
-                                p1 += w * steps[j, r + 5 * lanes]
-                            w_all = 0.0 if coast else (1.0 if count == slots else 0.0)
-                            w_coast = 1.0 if coast else 0.0
-                            w = w_all + w_coast
+                                xm, vm = apply_map(x, v, steps[j, r], steps[j, r + lanes], steps[j, r + 2 * lanes],
+                                                   steps[j, r + 3 * lanes], steps[j, r + 4 * lanes], steps[j, r + 5 * lanes])
+                                x1 = xm if count == m else x1
+                                v1 = vm if count == m else v1
                             r = shared * lanes + l
-                            a00 += w * steps[j, r]
-                            a01 += w * steps[j, r + lanes]
-                            a10 += w * steps[j, r + 2 * lanes]
-                            a11 += w * steps[j, r + 3 * lanes]
-                            p0 += w_all * steps[j, r + 4 * lanes] + w_coast * steps[j, r + 6 * lanes]
-                            p1 += w_all * steps[j, r + 5 * lanes] + w_coast * steps[j, r + 7 * lanes]
-                            x1, v1 = apply_map(x, v, a00, a01, a10, a11, p0, p1)
+                            ax = steps[j, r] * x + steps[j, r + lanes] * v
+                            av = steps[j, r + 2 * lanes] * x + steps[j, r + 3 * lanes] * v
+                            x1 = ax + steps[j, r + 4 * lanes] if count == slots else x1
+                            v1 = av + steps[j, r + 5 * lanes] if count == slots else v1
+                            x1 = ax + steps[j, r + 6 * lanes] if coast else x1
+                            v1 = av + steps[j, r + 7 * lanes] if coast else v1
                             m0, m1, dx = h * v, h * v1, x1 - x
                             reach = 0.25 * (abs(m0 - dx) + abs(m1 - dx))
                             sigma = -1.0 if coast else 1.0
