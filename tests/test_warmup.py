@@ -13,7 +13,7 @@ def test_the_cache_check_reads_the_index_files(tmp_path, monkeypatch):
     sub, name = warmup.KERNELS[-1]
     (tmp_path / sub / "__pycache__" / f"{name}-62.py311.nbi").write_bytes(b"")
     assert warmup.kernels_cached()
-    assert warmup.start() is None  # nothing to compile: no process
+    assert warmup.start() == []  # nothing to compile: no process
 
 
 def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
@@ -23,7 +23,9 @@ def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
 
 
 def test_a_started_warm_up_finishes(monkeypatch):
+    """One process per part, and every one of them succeeds."""
     monkeypatch.setattr(warmup, "kernels_cached", lambda: False)
-    process = warmup.start()
-    warmup.finish(process)
-    assert process.returncode == 0
+    processes = warmup.start()
+    warmup.finish(processes)
+    assert len(processes) == len(warmup.PARTS)
+    assert [process.returncode for process in processes] == [0] * len(warmup.PARTS)

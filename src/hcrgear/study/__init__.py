@@ -5,7 +5,7 @@
 - :mod:`~hcrgear.study.summary`: the study's results as plain values and as one Dataset;
 - :mod:`~hcrgear.study.monitoring`: condition indicators and detectability per wear state and load;
 - :mod:`~hcrgear.study.cache`: the calibration cache (wear states computed once for the same inputs);
-- :mod:`~hcrgear.study.warmup`: the numba kernels compiled in a second process on the first study;
+- :mod:`~hcrgear.study.warmup`: the numba kernels compiled in child processes on the first study;
 - :mod:`~hcrgear.study.sweep`: grids over the dynamic parameters and wear, chunked, resumable, on Dask.
 
 The study holds no physics of its own and writes no result files (:mod:`hcrgear.report` does); the
