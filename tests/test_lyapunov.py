@@ -6,6 +6,7 @@ import pytest
 from hcrgear.dynamics import DynamicParameters, parameter_sweep
 from hcrgear.errors import DivergenceError
 from hcrgear.gears.periodic import PeriodicStiffness
+from hcrgear.analysis import lyapunov
 from hcrgear.analysis.lyapunov import lorenz_exponents, lyapunov_batch, lyapunov_exponents
 
 SQUARE = PeriodicStiffness.rectangular(1.1, 0.9, 0.25)
@@ -77,3 +78,31 @@ def test_lambda1_with_contact_loss_is_converged_at_the_default_steps(seed_pair):
     lam = {n: lyapunov_exponents(stiffness, params, 400, n, 600).largest for n in (128, 2048)}
     assert abs(lam[128] - lam[2048]) < 1e-3
     assert -0.03 < lam[2048] < -0.01  # a stable periodic motion, well away from the chaos threshold
+
+
+@pytest.mark.parametrize("model", ["seed", "pairs"])
+@pytest.mark.parametrize("mean_force", [0.04, 0.1])
+def test_lanes_equal_the_one_item_loop_bit_for_bit(model, mean_force):
+    """A batch with a full block of lanes for every thread runs in the lanes kernels, a small batch item
+    by item in Benettin's loop: the same logs and Poincare sections, bit for bit, on the 1e7 wear state
+    (seed: K = sum K_j; pairs: K_j and e_j) at light load (contact loss, kinks crossed every period) and
+    at the heavier load, with a part-filled last block and an item that starts on a kink."""
+    from worn_meshes import pair_mesh, wear_run
+
+    from hcrgear.dynamics.kernels import MAX_LANES, PAIRS_LANES
+    from numba import get_num_threads
+
+    _, result, mean, _ = wear_run()
+    mesh = pair_mesh(1e7) if model == "pairs" else result.state(1e7).mesh.excitation(mean)
+    n = (PAIRS_LANES if model == "pairs" else MAX_LANES) * get_num_threads() + 7
+    params = parameter_sweep(DynamicParameters(mean_force=mean_force), "frequency", np.linspace(0.3, 3.0, n))
+    x0 = np.full(n, 0.2)
+    x0[3] = params[3].half_backlash  # on the kink x = b at the start
+    lanes = lyapunov_batch(mesh, params, periods=60, transient_periods=20, x0=x0, record_section=True)
+    kernel = lyapunov._pairs_lanes(mesh.slots) if model == "pairs" else lyapunov._seed_lanes
+    assert kernel.signatures  # the lanes kernel ran
+    for first in range(0, n, 8):
+        items = slice(first, min(first + 8, n))
+        loop = lyapunov_batch(mesh, params[items], periods=60, transient_periods=20, x0=x0[items], record_section=True)
+        assert np.array_equal(loop.per_interval, lanes.per_interval[items])
+        assert np.array_equal(loop.section, lanes.section[items])

@@ -48,6 +48,14 @@ The Benettin driver is generic: it takes any compiled *advance* function (state 
 over one renormalisation interval), so the same code computes the Lorenz system's exponents
 (``lambda_1 = 0.906`` for sigma = 10, rho = 28, beta = 8/3; Sprott 2003, table A.1) as a check.
 
+A batch with a full block of lanes for every thread runs in lanes instead (:func:`_seed_lanes`,
+:func:`_pairs_lanes`): the items side by side, as in the batch kernels of
+:mod:`hcrgear.dynamics.kernels`, whose vectorised pass over the tabulated step maps advances the
+states, each lane's tangent vectors following its step's tangent map, and whose near lanes are cut
+at their kinks with their tangent vectors; the renormalisations are those of the loop, lane by lane,
+in the same order. Every item's exponents and section are the loop's bit for bit
+(``tests/test_lyapunov.py``), at about 3.5 times its speed (``bench/bench_lyapunov.py``).
+
 References
 ----------
 Benettin, G., Galgani, L., Giorgilli, A. & Strelcyn, J.-M. (1980). Lyapunov characteristic exponents
@@ -66,11 +74,12 @@ from __future__ import annotations
 
 import functools
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Sequence
 
 import numpy as np
-from numba import njit, prange, types
+from numba import get_num_threads, njit, prange, types
 
 from ..dynamics.integrate import (
     batch_tables,
@@ -82,7 +91,20 @@ from ..dynamics.integrate import (
 )
 from ..dynamics.kernels import (
     DIVERGENCE_BOUND,
+    MAX_LANES,
+    PAIRS_LANES,
+    PAIRS_PASS_SLOTS,
+    pairs_lane_pass,
+    pairs_lane_rows,
+    pairs_lane_table,
+    pairs_pieces_inline,
+    pairs_step,
     pairs_step_inlined,
+    pairs_idle,
+    SEED_MAP_ROWS,
+    seed_frozen,
+    seed_maps,
+    seed_pieces,
     seed_step,
     table_slots,
 )
@@ -267,6 +289,273 @@ def _pairs_advance(slots: int):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def _rescale_lane(t, g, l):
+    """:func:`_rescale` of lane ``l`` (``t[0:4, l]``: ``Q00, Q01, Q10, Q11``; ``g[0:2, l]`` its growth), the
+    same operations in the same order."""
+    norm = math.sqrt(t[0, l] * t[0, l] + t[2, l] * t[2, l])
+    t[0, l] /= norm
+    t[2, l] /= norm
+    g[0, l] *= norm
+    projection = t[0, l] * t[1, l] + t[2, l] * t[3, l]
+    t[1, l] -= projection * t[0, l]
+    t[3, l] -= projection * t[2, l]
+    norm = math.sqrt(t[1, l] * t[1, l] + t[3, l] * t[3, l])
+    t[1, l] /= norm
+    t[3, l] /= norm
+    g[1, l] *= norm
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _gram_schmidt_lane(t, logs, l, accumulate):
+    """:func:`_gram_schmidt` of lane ``l`` (``d = 2``, ``t`` as :func:`_rescale_lane`), the same
+    operations in the same order; its log norms added to ``logs[0:2, l]``."""
+    norm = math.sqrt((0.0 + t[0, l] * t[0, l]) + t[2, l] * t[2, l])
+    t[0, l] /= norm
+    t[2, l] /= norm
+    if accumulate:
+        logs[0, l] += math.log(norm)
+    projection = (0.0 + t[0, l] * t[1, l]) + t[2, l] * t[3, l]
+    t[1, l] -= projection * t[0, l]
+    t[3, l] -= projection * t[2, l]
+    norm = math.sqrt((0.0 + t[1, l] * t[1, l]) + t[3, l] * t[3, l])
+    t[1, l] /= norm
+    t[3, l] /= norm
+    if accumulate:
+        logs[1, l] += math.log(norm)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _far_tangents(t, a, flags, lanes):
+    """The tangent vectors of every lane with ``flags[l] == 0`` (far from every kink) through its step's
+    tangent map ``a[0:4, l]`` (:func:`hcrgear.dynamics.kernels.tangent_map`'s operations); the others
+    are left for their cut."""
+    for l in range(lanes):
+        far = flags[l] == 0.0
+        q00, q01, q10, q11 = t[0, l], t[1, l], t[2, l], t[3, l]
+        a00, a01, a10, a11 = a[0, l], a[1, l], a[2, l], a[3, l]
+        t[0, l] = a00 * q00 + a01 * q10 if far else q00
+        t[2, l] = a10 * q00 + a11 * q10 if far else q10
+        t[1, l] = a00 * q01 + a01 * q11 if far else q01
+        t[3, l] = a10 * q01 + a11 * q11 if far else q11
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _within_period_lanes(j, t, g, logs, lanes, accumulate):
+    """:func:`_within_period` of every lane."""
+    if j % _RESCALE_STEPS == _RESCALE_STEPS - 1:
+        for l in range(lanes):
+            _rescale_lane(t, g, l)
+            for k in range(2):
+                if not 1e-150 < g[k, l] < 1e150:
+                    if accumulate:
+                        logs[k, l] += math.log(g[k, l])
+                    g[k, l] = 1.0
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _end_of_period_lanes(t, g, logs, lanes, accumulate):
+    """:func:`_end_of_period` of every lane."""
+    for l in range(lanes):
+        _rescale_lane(t, g, l)
+        if accumulate:
+            logs[0, l] += math.log(g[0, l])
+            logs[1, l] += math.log(g[1, l])
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _cut_lane(t, l, tangent, into):
+    """Lane ``l``'s tangent vectors into the 2 x 2 ``tangent`` of a cut (``into``), or back."""
+    if into:
+        tangent[0, 0], tangent[0, 1], tangent[1, 0], tangent[1, 1] = t[0, l], t[1, l], t[2, l], t[3, l]
+    else:
+        t[0, l], t[1, l], t[2, l], t[3, l] = tangent[0, 0], tangent[0, 1], tangent[1, 0], tangent[1, 1]
+
+
+@njit(cache=True, fastmath=False, nogil=True)
+def _seed_lanes(tables, coefficients, states, transient, intervals, bound, logs, status, sections, first, stride):
+    """Benettin's loop of :func:`_benettin_batch` for the seed model, the items side by side in blocks of
+    :data:`~hcrgear.dynamics.kernels.MAX_LANES` lanes: the seed batch kernel's pass
+    (:func:`hcrgear.dynamics.kernels.rk4_lanes`: the tabulated step maps of every branch,
+    :func:`~hcrgear.dynamics.kernels.seed_frozen` over the lanes, the near lanes cut by
+    :func:`~hcrgear.dynamics.kernels.seed_pieces`) with the two tangent vectors of every lane, and the
+    renormalisations of :func:`_gear_advance` and :func:`_benettin` lane by lane in the same order;
+    each item's state, section and logs are those of :func:`_benettin` with :func:`_gear_advance` bit
+    for bit. The blocks ``first, first + stride, ...`` run here (as :func:`_pairs_lanes`)."""
+    lanes = MAX_LANES
+    n_items, _, n = tables.shape
+    record = sections.shape[1] > 0
+    for blk in range(first, (n_items + lanes - 1) // lanes, stride):
+        hs = np.zeros((n, lanes))
+        maps = np.zeros((SEED_MAP_ROWS, n, lanes))
+        idle = np.zeros((tables.shape[1], n))
+        cb = np.zeros(lanes)
+        bb = np.ones(lanes)
+        x_ = np.zeros(lanes)
+        v_ = np.zeros(lanes)
+        xs = np.zeros(lanes)
+        vs = np.zeros(lanes)
+        flags = np.zeros(lanes)
+        a_ = np.zeros((4, lanes))
+        t_ = np.zeros((4, lanes))
+        g_ = np.ones((2, lanes))
+        lg = np.zeros((2, lanes))
+        tangent = np.empty((2, 2))
+        items = np.full(lanes, -1)
+        for l in range(lanes):
+            item = blk * lanes + l
+            t_[0, l], t_[3, l] = 1.0, 1.0
+            if item < n_items:
+                items[l] = item
+                for j in range(n):
+                    hs[j, l] = tables[item, 0, j]
+                cb[l], bb[l] = coefficients[item, 0], coefficients[item, 1]
+                seed_maps(tables[item], cb[l], bb[l], maps, l)
+                x_[l], v_[l] = states[item, 0], states[item, 1]
+            else:
+                seed_maps(idle, 0.0, 0.0, maps, l)
+        for i in range(transient + intervals):
+            accumulate = i >= transient
+            if record and accumulate:
+                for l in range(lanes):
+                    if items[l] >= 0:
+                        sections[items[l], i - transient, 0] = x_[l]
+                        sections[items[l], i - transient, 1] = v_[l]
+            g_[:, :] = 1.0
+            for j in range(n):
+                n_near = 0
+                for l in range(lanes):
+                    xl, vl = x_[l], v_[l]
+                    xs[l], vs[l] = xl, vl
+                    x1, v1, near, a00, a01, a10, a11 = seed_frozen(xl, vl, hs[j, l], maps, j, l, bb[l])
+                    x_[l], v_[l] = x1, v1
+                    a_[0, l], a_[1, l], a_[2, l], a_[3, l] = a00, a01, a10, a11
+                    flags[l] = 1.0 if near else 0.0
+                    n_near += near
+                _far_tangents(t_, a_, flags, lanes)
+                if n_near:
+                    for l in range(lanes):
+                        if flags[l] != 0.0:
+                            _cut_lane(t_, l, tangent, True)
+                            r = tables[items[l], :, j]
+                            x_[l], v_[l] = seed_pieces(xs[l], vs[l], x_[l], v_[l], a_[0, l], a_[1, l], a_[2, l], a_[3, l],
+                                                       r[0], r[1], r[2], r[3], r[4], r[5], r[6], cb[l], bb[l], tangent,
+                                                       True)
+                            _cut_lane(t_, l, tangent, False)
+                _within_period_lanes(j, t_, g_, lg, lanes, accumulate)
+            _end_of_period_lanes(t_, g_, lg, lanes, accumulate)
+            for l in range(lanes):
+                if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
+                    status[items[l]] = i
+                    items[l] = -1
+                    hs[:, l] = 0.0
+                    seed_maps(idle, 0.0, 0.0, maps, l)
+                    bb[l] = 1.0
+                    x_[l], v_[l] = 0.0, 0.0
+                    t_[0, l], t_[1, l], t_[2, l], t_[3, l] = 1.0, 0.0, 0.0, 1.0
+            for l in range(lanes):
+                _gram_schmidt_lane(t_, lg, l, accumulate)
+        for l in range(lanes):
+            if items[l] >= 0:
+                logs[items[l], 0] = lg[0, l]
+                logs[items[l], 1] = lg[1, l]
+
+
+@functools.cache
+def _pairs_lanes(slots: int):
+    """Benettin's loop of :func:`_benettin_batch` for the pairs model with ``slots`` pair slots, the items
+    side by side in blocks of :data:`~hcrgear.dynamics.kernels.PAIRS_LANES` lanes: the block kernel of
+    the pairs batch (:func:`hcrgear.dynamics.kernels.pairs_lanes`: every branch's step map tabulated at
+    item load, one vectorised pass per step, :func:`~hcrgear.dynamics.kernels.pairs_lane_pass`) with
+    the two tangent vectors of every lane advanced by the step's tangent map, the near lanes cut at
+    their kinks with their tangents (:func:`~hcrgear.dynamics.kernels.pairs_pieces`), and the
+    renormalisations of :func:`_pairs_advance` and :func:`_benettin`, lane by lane, in the same
+    order. Each item's state, section and logs are then those of :func:`_benettin` with
+    :func:`_pairs_advance` bit for bit (the sign of a zero aside). The blocks ``first, first + stride,
+    ...`` run here; the kernel releases the GIL (:func:`lyapunov_batch` runs one share per thread).
+    """
+    lanes = PAIRS_LANES
+    lane_rows = pairs_lane_rows(slots)
+
+    @njit(cache=True, fastmath=False, nogil=True)
+    def kernel(tables, coefficients, states, transient, intervals, bound, logs, status, sections, first, stride):
+        n_items, rows, n = tables.shape
+        record = sections.shape[1] > 0
+        for blk in range(first, (n_items + lanes - 1) // lanes, stride):
+            buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
+            steps = np.zeros((n, lane_rows * lanes))
+            maps = np.zeros((6, n, lanes))
+            keys = np.full((n, lanes), -1, dtype=np.int64)
+            cb = np.zeros(lanes)
+            bb = np.ones(lanes)
+            x_ = np.zeros(lanes)
+            v_ = np.zeros(lanes)
+            xs = np.zeros(lanes)
+            vs = np.zeros(lanes)
+            flags = np.zeros(lanes)
+            a_ = np.zeros((4, lanes))
+            t_ = np.zeros((4, lanes))  # the tangent vectors Q00, Q01, Q10, Q11 of every lane
+            g_ = np.ones((2, lanes))
+            lg = np.zeros((2, lanes))
+            tangent = np.empty((2, 2))
+            items = np.full(lanes, -1)
+            for l in range(lanes):
+                item = blk * lanes + l
+                t_[0, l], t_[3, l] = 1.0, 1.0
+                if item < n_items:
+                    items[l] = item
+                    for r in range(rows):
+                        for j in range(n):
+                            buf[r, j, l] = tables[item, r, j]
+                    cb[l], bb[l] = coefficients[item, 0], coefficients[item, 1]
+                    pairs_lane_table(buf, cb[l], bb[l], slots, steps, l)
+                    x_[l], v_[l] = states[item, 0], states[item, 1]
+                else:
+                    pairs_idle(buf, steps, l, slots)
+            for i in range(transient + intervals):
+                accumulate = i >= transient
+                if record and accumulate:
+                    for l in range(lanes):
+                        if items[l] >= 0:
+                            sections[items[l], i - transient, 0] = x_[l]
+                            sections[items[l], i - transient, 1] = v_[l]
+                g_[:, :] = 1.0
+                for j in range(n):
+                    n_near = pairs_lane_pass(steps, j, lanes, slots, x_, v_, bb, xs, vs, flags, a_, True)
+                    _far_tangents(t_, a_, flags, lanes)
+                    if n_near:
+                        for l in range(lanes):
+                            if flags[l] != 0.0:
+                                _cut_lane(t_, l, tangent, True)
+                                if flags[l] > 0.0:
+                                    x_[l], v_[l] = pairs_pieces_inline(xs[l], vs[l], x_[l], v_[l], a_[0, l], a_[1, l],
+                                                                       a_[2, l], a_[3, l], cb[l], bb[l], buf, j, l,
+                                                                       slots, tangent, True, int(flags[l]))
+                                else:
+                                    x_[l], v_[l] = pairs_step(xs[l], vs[l], cb[l], bb[l], buf, j, l, slots, maps, keys,
+                                                              tangent, True)
+                                _cut_lane(t_, l, tangent, False)
+                    _within_period_lanes(j, t_, g_, lg, lanes, accumulate)
+                _end_of_period_lanes(t_, g_, lg, lanes, accumulate)
+                for l in range(lanes):
+                    if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
+                        status[items[l]] = i
+                        items[l] = -1
+                        bb[l] = 1.0
+                        pairs_idle(buf, steps, l, slots)
+                        keys[:, l] = -1
+                        x_[l], v_[l] = 0.0, 0.0
+                        t_[0, l], t_[1, l], t_[2, l], t_[3, l] = 1.0, 0.0, 0.0, 1.0
+                for l in range(lanes):
+                    _gram_schmidt_lane(t_, lg, l, accumulate)
+            for l in range(lanes):
+                if items[l] >= 0:
+                    logs[items[l], 0] = lg[0, l]
+                    logs[items[l], 1] = lg[1, l]
+
+    return kernel
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _lorenz_rates(y0, y1, y2, sigma, rho, beta):
     return sigma * (y1 - y0), y0 * (rho - y2) - y1, y0 * y1 - beta * y2
 
@@ -377,10 +666,18 @@ def lyapunov_batch(
     logs = np.zeros((n_items, 2))
     status = np.full(n_items, -1, dtype=np.int64)
     slots = table_slots(tables)
-    advance = _pairs_advance(slots) if slots else _gear_advance
     sections = np.empty((n_items, periods if record_section else 0, 2))
-    _benettin_batch(advance, tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs, status,
-                    sections)
+    threads = get_num_threads()
+    lanes = PAIRS_LANES if slots else MAX_LANES
+    if slots <= PAIRS_PASS_SLOTS and n_items >= lanes * threads:  # a full block of lanes for every thread
+        kernel = _pairs_lanes(slots) if slots else _seed_lanes
+        args = (tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs, status, sections)
+        with ThreadPoolExecutor(threads) as pool:  # the items of the shares are disjoint
+            list(pool.map(lambda first: kernel(*args, first, threads), range(threads)))
+    else:
+        advance = _pairs_advance(slots) if slots else _gear_advance
+        _benettin_batch(advance, tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs,
+                        status, sections)
     diverged = np.flatnonzero(status >= 0)
     if diverged.size:
         first = int(diverged[0])

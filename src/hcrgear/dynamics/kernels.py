@@ -402,7 +402,7 @@ def seed_pieces(x0, v0, x1, v1, t00, t01, t10, t11, h, ks, km, ke, fs, fm, fe, c
     return x1, v1
 
 
-_MAP_ROWS = 10
+SEED_MAP_ROWS = 10
 """Rows of a seed step-map table (:func:`seed_maps`): the linear part ``A`` (4 rows) and forced
 response ``q`` (2) of the contact branches, which share them (they differ only in ``d = +-b``), then
 the dead zone's ``a01, a11`` and ``q`` (4; its ``a00 = 1``, ``a10 = 0``)."""
@@ -491,7 +491,7 @@ def rk4_trajectory(table, c, b, x, v, transient, periods, record_all, bound, out
     Poincare-only loop does nothing but step.
     """
     n = table.shape[1]
-    maps = np.empty((_MAP_ROWS, n, 1))
+    maps = np.empty((SEED_MAP_ROWS, n, 1))
     seed_maps(table, c, b, maps, 0)
     unused = np.empty((2, 2))
     k = 0
@@ -709,7 +709,7 @@ def pairs_step(x, v, c, b, buf, j, l, slots, maps, keys, tangent, with_tangent):
     return x1, v1
 
 
-_pairs_pieces_inline = njit(cache=True, fastmath=False, inline="always")(pairs_pieces.py_func)
+pairs_pieces_inline = njit(cache=True, fastmath=False, inline="always")(pairs_pieces.py_func)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -719,7 +719,7 @@ def pairs_step_inlined(x, v, c, b, buf, j, l, slots, maps, keys, tangent, with_t
     the slots then unroll; the same numbers."""
     x1, v1, near, a00, a01, a10, a11 = pairs_frozen(x, v, c, b, buf, j, l, slots, maps, keys)
     if near:
-        return _pairs_pieces_inline(x, v, x1, v1, a00, a01, a10, a11, c, b, buf, j, l, slots, tangent,
+        return pairs_pieces_inline(x, v, x1, v1, a00, a01, a10, a11, c, b, buf, j, l, slots, tangent,
                                     with_tangent, near)
     if with_tangent:
         tangent_map(tangent, a00, a01, a10, a11)
@@ -874,7 +874,7 @@ def rk4_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, pe
     for blk in prange(n_blocks):
         hs = np.zeros((n, width))  # the step lengths, contiguous over the lanes for the frozen pass
         rows = np.zeros((width, n, _ROWS + 1))  # a lane's step-table column, padded to 8 doubles: one cache line
-        maps = np.zeros((_MAP_ROWS, n, width))
+        maps = np.zeros((SEED_MAP_ROWS, n, width))
         idle = np.zeros((_ROWS, n))
         cb = np.zeros(width)
         bb = np.zeros(width)
@@ -1018,12 +1018,90 @@ def _pairs_lanes_stepwise(tables, c, b, x0, v0, schedule, continuation, width, t
 
 
 @njit(cache=True, fastmath=False)
-def _pairs_idle(buf, steps, l, slots):
+def pairs_idle(buf, steps, l, slots):
     """Lane ``l`` idle: zero-length steps out of contact (identity maps; its state stays finite)."""
     buf[:, :, l] = 0.0
     for r in range(_ROWS + 3, buf.shape[0], _SLOT_ROWS):
         buf[r:r + 3, :, l] = OUT_OF_CONTACT
     pairs_lane_table(buf, 0.0, 1.0, slots, steps, l)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def pairs_lane_pass(steps, j, lanes, slots, x_, v_, bb, xs, vs, flags, a_, with_map):
+    """Step ``j`` of the vectorised pass of :func:`_pairs_tabulated` over the ``lanes`` lanes of a block
+    (``lanes`` and ``slots`` constants of the caller, ``steps`` the block's lane step tables of
+    :func:`pairs_lane_table`); returns the count of lanes that are near a kink or on a tie.
+
+    Every lane's frozen step is written over ``x_, v_``, its start into ``xs, vs``, and ``flags`` set
+    (:func:`_pairs_tabulated`). With ``with_map`` (a constant) the step's tangent map ``A`` of every
+    lane goes into ``a_[0:4, l]`` (``a00, a01, a10, a11``), as the weighted sum of every branch's with
+    weight 1 for the lane's (exact, the sign of a zero aside; a selection of loaded numbers would be a
+    gather): for the tangent vectors of :mod:`hcrgear.analysis.lyapunov`.
+    """
+    base = 6 * slots + 7
+    shared = 6 * slots - 1
+    sr = _LANE_SLOT_ROWS
+    coast_bit = float(1 << slots)
+    n_near = 0
+    for l in range(lanes):
+        x, v, bl = x_[l], v_[l], bb[l]
+        h = steps[j, l]
+        coast = (x < -bl) | ((x == -bl) & (v < 0.0))
+        count = 0.0
+        tie = not (abs(x) < np.inf)
+        for i in range(slots):
+            t0 = steps[j, (base + sr * i) * lanes + l]
+            count += 1.0 if x > t0 else 0.0
+            tie = tie | (x == t0)
+        # every branch's step, then the lane's one selected (a selection of the loaded map
+        # numbers would be a gather, and the pass would not vectorise)
+        r = lanes + l
+        x1, v1 = apply_map(x, v, 1.0, steps[j, r], 0.0, steps[j, r + lanes], steps[j, r + 2 * lanes],
+                           steps[j, r + 3 * lanes])
+        for m in range(1, slots):
+            r = (6 * m - 1) * lanes + l
+            xm, vm = apply_map(x, v, steps[j, r], steps[j, r + lanes], steps[j, r + 2 * lanes],
+                               steps[j, r + 3 * lanes], steps[j, r + 4 * lanes], steps[j, r + 5 * lanes])
+            x1 = xm if count == m else x1
+            v1 = vm if count == m else v1
+        r = shared * lanes + l
+        ax = steps[j, r] * x + steps[j, r + lanes] * v
+        av = steps[j, r + 2 * lanes] * x + steps[j, r + 3 * lanes] * v
+        x1 = ax + steps[j, r + 4 * lanes] if count == slots else x1
+        v1 = av + steps[j, r + 5 * lanes] if count == slots else v1
+        x1 = ax + steps[j, r + 6 * lanes] if coast else x1
+        v1 = av + steps[j, r + 7 * lanes] if coast else v1
+        if with_map:  # the step's tangent map: the weighted sum of the candidates (weight 1: the branch's)
+            w = 0.0 if coast else (1.0 if count == 0.0 else 0.0)
+            a00, a01, a10, a11 = w, w * steps[j, lanes + l], 0.0, w * steps[j, 2 * lanes + l]
+            for m in range(1, slots):
+                w = 0.0 if coast else (1.0 if count == m else 0.0)
+                r = (6 * m - 1) * lanes + l
+                a00 += w * steps[j, r]
+                a01 += w * steps[j, r + lanes]
+                a10 += w * steps[j, r + 2 * lanes]
+                a11 += w * steps[j, r + 3 * lanes]
+            w = 1.0 if coast or count == slots else 0.0
+            r = shared * lanes + l
+            a_[0, l] = a00 + w * steps[j, r]
+            a_[1, l] = a01 + w * steps[j, r + lanes]
+            a_[2, l] = a10 + w * steps[j, r + 2 * lanes]
+            a_[3, l] = a11 + w * steps[j, r + 3 * lanes]
+        m0, m1, dx = h * v, h * v1, x1 - x
+        reach = 0.25 * (abs(m0 - dx) + abs(m1 - dx))
+        sigma = -1.0 if coast else 1.0
+        far = (sigma * (x + bl) > reach) & (sigma * (x1 + bl) > reach)
+        bits = 0.0 if far or not (coast | (count == 0.0)) else coast_bit
+        for i in range(slots):
+            q = (base + sr * i) * lanes + l
+            t0, t1, band = steps[j, q], steps[j, q + lanes], reach + steps[j, q + 2 * lanes]
+            sigma = 1.0 if x > t0 else -1.0
+            far = (sigma * (x - t0) > band) & (sigma * (x1 - t1) > band)
+            bits += 0.0 if far or coast else float(1 << i)
+        x_[l], v_[l], xs[l], vs[l] = x1, v1, x, v
+        flags[l] = -1.0 if tie else bits
+        n_near += (bits != 0.0) | tie
+    return n_near
 
 
 @functools.cache
@@ -1033,11 +1111,11 @@ def _pairs_tabulated(slots: int):
 
     The lanes run in blocks of :data:`PAIRS_LANES` (the blocks ``first, first + stride, ...``: the
     kernel releases the GIL, and :func:`pairs_lanes` runs one share in each thread); every step is one
-    vectorised pass over the lanes of a block, then the few near lanes are cut at their kinks by
-    :func:`pairs_pieces`, inlined (or, on a tie, redone by :func:`pairs_step`). An idle lane sits at
-    rest in its dead zone (``b = 1``), far from every kink.
+    vectorised pass over the lanes of a block (:func:`pairs_lane_pass`, inlined), then the few near
+    lanes are cut at their kinks by :func:`pairs_pieces`, inlined (or, on a tie, redone by
+    :func:`pairs_step`). An idle lane sits at rest in its dead zone (``b = 1``), far from every kink.
 
-    Written in the kernel, with the slot count a constant, the pass and the cut take half the time
+    Inlined into the kernel, with the slot count a constant, the pass and the cut take half the time
     they take as calls (the near lanes' calls of :func:`pairs_pieces` were half the batch's time).
     Numba's parallel loop would compile this kernel in twice the time (about 150 s against 75 s on
     a cold cache, on the 2-core machine), hence the threads.
@@ -1054,17 +1132,14 @@ def _pairs_tabulated(slots: int):
     gather them, and the pass would not vectorise), then runs :func:`pairs_frozen`'s kink tests with
     the same numbers. The frozen step's end is written over ``x, v``, the start into ``xs, vs``, and
     ``flags`` set: 0 where the lane is far from every kink (its new state is then :func:`pairs_step`'s
-    bit for bit: same branch, map, arithmetic and tests), the bits of the near kinks (:func:`pairs_frozen`) where it is near one
-    (:func:`pairs_pieces` from the frozen step, as :func:`pairs_step`), -1 where the step must be
+    bit for bit: same branch, map, arithmetic and tests), the bits of the near kinks
+    (:func:`pairs_frozen`) where it is near one (:func:`pairs_pieces` from the frozen step, as
+    :func:`pairs_step`), -1 where the step must be
     redone by :func:`pairs_step` from its start: a state on a tie (``x = b + e_j(0)``, where
     :func:`pairs_branch` may engage the slot and the branch need not be a count's; such a lane has a
     zero side distance and is always near) or not finite.
     """
     lanes = PAIRS_LANES
-    shared = 6 * slots - 1
-    base = 6 * slots + 7
-    sr = _LANE_SLOT_ROWS
-    coast_bit = float(1 << slots)
     lane_rows = pairs_lane_rows(slots)
 
     @njit(cache=True, fastmath=False, nogil=True)
@@ -1106,7 +1181,7 @@ def _pairs_tabulated(slots: int):
                             v_[l] = v0[item]
                     else:
                         bb[l] = 1.0
-                        _pairs_idle(buf, steps, l, slots)
+                        pairs_idle(buf, steps, l, slots)
                         x_[l] = 0.0
                         v_[l] = 0.0
                 for p in range(transient + periods):
@@ -1116,53 +1191,11 @@ def _pairs_tabulated(slots: int):
                                 poincare[items[l], p - transient, 0] = x_[l]
                                 poincare[items[l], p - transient, 1] = v_[l]
                     for j in range(n):
-                        n_near = 0
-                        for l in range(lanes):
-                            x, v, bl = x_[l], v_[l], bb[l]
-                            h = steps[j, l]
-                            coast = (x < -bl) | ((x == -bl) & (v < 0.0))
-                            count = 0.0
-                            tie = not (abs(x) < np.inf)
-                            for i in range(slots):
-                                t0 = steps[j, (base + sr * i) * lanes + l]
-                                count += 1.0 if x > t0 else 0.0
-                                tie = tie | (x == t0)
-                            # every branch's step, then the lane's one selected (a selection of the loaded map
-                            # numbers would be a gather, and the pass would not vectorise)
-                            r = lanes + l
-                            x1, v1 = apply_map(x, v, 1.0, steps[j, r], 0.0, steps[j, r + lanes], steps[j, r + 2 * lanes],
-                                               steps[j, r + 3 * lanes])
-                            for m in range(1, slots):
-                                r = (6 * m - 1) * lanes + l
-                                xm, vm = apply_map(x, v, steps[j, r], steps[j, r + lanes], steps[j, r + 2 * lanes],
-                                                   steps[j, r + 3 * lanes], steps[j, r + 4 * lanes], steps[j, r + 5 * lanes])
-                                x1 = xm if count == m else x1
-                                v1 = vm if count == m else v1
-                            r = shared * lanes + l
-                            ax = steps[j, r] * x + steps[j, r + lanes] * v
-                            av = steps[j, r + 2 * lanes] * x + steps[j, r + 3 * lanes] * v
-                            x1 = ax + steps[j, r + 4 * lanes] if count == slots else x1
-                            v1 = av + steps[j, r + 5 * lanes] if count == slots else v1
-                            x1 = ax + steps[j, r + 6 * lanes] if coast else x1
-                            v1 = av + steps[j, r + 7 * lanes] if coast else v1
-                            m0, m1, dx = h * v, h * v1, x1 - x
-                            reach = 0.25 * (abs(m0 - dx) + abs(m1 - dx))
-                            sigma = -1.0 if coast else 1.0
-                            far = (sigma * (x + bl) > reach) & (sigma * (x1 + bl) > reach)
-                            bits = 0.0 if far or not (coast | (count == 0.0)) else coast_bit
-                            for i in range(slots):
-                                q = (base + sr * i) * lanes + l
-                                t0, t1, band = steps[j, q], steps[j, q + lanes], reach + steps[j, q + 2 * lanes]
-                                sigma = 1.0 if x > t0 else -1.0
-                                far = (sigma * (x - t0) > band) & (sigma * (x1 - t1) > band)
-                                bits += 0.0 if far or coast else float(1 << i)
-                            x_[l], v_[l], xs[l], vs[l] = x1, v1, x, v
-                            flags[l] = -1.0 if tie else bits
-                            n_near += (bits != 0.0) | tie
+                        n_near = pairs_lane_pass(steps, j, lanes, slots, x_, v_, bb, xs, vs, flags, unused, False)
                         if n_near:
                             for l in range(lanes):
                                 if flags[l] > 0.0:
-                                    x_[l], v_[l] = _pairs_pieces_inline(xs[l], vs[l], x_[l], v_[l], 1.0, 0.0, 0.0, 1.0,
+                                    x_[l], v_[l] = pairs_pieces_inline(xs[l], vs[l], x_[l], v_[l], 1.0, 0.0, 0.0, 1.0,
                                                                         cb[l], bb[l], buf, j, l, slots, unused, False,
                                                                         int(flags[l]))
                                 elif flags[l] < 0.0:
@@ -1173,7 +1206,7 @@ def _pairs_tabulated(slots: int):
                             status[items[l]] = p
                             items[l] = -1
                             bb[l] = 1.0
-                            _pairs_idle(buf, steps, l, slots)
+                            pairs_idle(buf, steps, l, slots)
                             keys[:, l] = -1
                             x_[l] = 0.0
                             v_[l] = 0.0

@@ -26,10 +26,11 @@ KERNELS = (("dynamics", "kernels.rk4_lanes"), ("dynamics", "kernels.rk4_trajecto
            ("dynamics", "kernels._pairs_lanes_stepwise"), ("dynamics", "kernels.pairs_trajectory"),
            ("dynamics", "kernels._pairs_tabulated.locals.kernel"),
            ("analysis", "lyapunov._benettin_batch"), ("analysis", "lyapunov._benettin"),
-           ("analysis", "lyapunov._pairs_advance.locals.advance"), ("analysis", "poincare._leaders"))
+           ("analysis", "lyapunov._pairs_advance.locals.advance"), ("analysis", "lyapunov._seed_lanes"),
+           ("analysis", "lyapunov._pairs_lanes.locals.kernel"), ("analysis", "poincare._leaders"))
 """(subpackage, module.function) of the kernels a study compiles (their cache index files are checked)."""
 
-PARTS = ("seed", "pairs-continuation", "pairs-verdict", "pairs-batch")
+PARTS = ("seed", "pairs-continuation", "pairs-verdict", "pairs-batch", "pairs-lyapunov")
 """The parts of :func:`compile_kernels`, each compiled in its own process by :func:`start`."""
 
 
@@ -46,8 +47,10 @@ def compile_kernels(part: str | None = None) -> None:
       Lyapunov exponents) and one verdict (the single-trajectory RK4, the Benettin exponents, the
       Poincare clusters), with 100 mesh periods of 16 steps;
     * ``pairs-continuation`` and ``pairs-verdict``: the same for the pairs model;
-    * ``pairs-batch``: the pairs model's batch kernel of fresh starts (:func:`hcrgear.dynamics.kernels.
-      pairs_lanes` with a full block for every thread), 3 periods of 16 steps.
+    * ``pairs-batch`` and ``pairs-lyapunov``: the pairs model's batch kernel of fresh starts
+      (:func:`hcrgear.dynamics.kernels.pairs_lanes`) and its Lyapunov exponents in lanes
+      (:func:`hcrgear.analysis.lyapunov.lyapunov_batch`), with a full block of lanes for every thread,
+      3 periods of 16 steps; ``seed`` also the seed model's exponents in lanes.
 
     The types are those of the study, so that the compiled signatures are the ones it loads. The pair
     mesh has three slots, the slot count of every pair with a contact ratio between 2 and 3 (the
@@ -58,9 +61,10 @@ def compile_kernels(part: str | None = None) -> None:
     from numba import get_num_threads
 
     from ..analysis.bifurcation import bifurcation_diagram
+    from ..analysis.lyapunov import lyapunov_batch
     from ..analysis.verdict import classify
     from ..dynamics import DynamicParameters, parameter_sweep, simulate_batch
-    from ..dynamics.kernels import PAIRS_LANES
+    from ..dynamics.kernels import MAX_LANES, PAIRS_LANES
     from ..gears.periodic import PairMesh, PeriodicStiffness
 
     seed = PeriodicStiffness.constant(1.0)
@@ -74,9 +78,12 @@ def compile_kernels(part: str | None = None) -> None:
                                 steps_per_period=16, continuation=True)
         if name in ("seed", "pairs-verdict"):
             classify(stiffness, base, periods=100, transient_periods=0, max_periods=100, steps_per_period=16)
+        lanes = (MAX_LANES if name == "seed" else PAIRS_LANES) * get_num_threads()
+        sweep = parameter_sweep(base, "frequency", np.linspace(0.9, 1.1, lanes))
         if name == "pairs-batch":
-            sweep = parameter_sweep(base, "frequency", np.linspace(0.9, 1.1, PAIRS_LANES * get_num_threads()))
             simulate_batch(pairs, sweep, 2, 16, 1)
+        if name in ("seed", "pairs-lyapunov"):
+            lyapunov_batch(stiffness, sweep, 2, 16, 1)
 
 
 def start() -> list[subprocess.Popen]:
