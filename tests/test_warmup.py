@@ -1,4 +1,8 @@
-"""The kernels compiled ahead in a second process on the first study (hcrgear.study.warmup)."""
+"""The kernels compiled ahead in child processes on the first study (hcrgear.study.warmup)."""
+
+import os
+
+import pytest
 
 from hcrgear.study import warmup
 
@@ -23,9 +27,16 @@ def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
 
 
 def test_a_started_warm_up_finishes(monkeypatch):
-    """One process per part, and every one of them succeeds."""
+    """One process per group of parts for this machine's cores, and every one of them succeeds."""
     monkeypatch.setattr(warmup, "kernels_cached", lambda: False)
     processes = warmup.start()
     warmup.finish(processes)
-    assert len(processes) == len(warmup.PARTS)
-    assert [process.returncode for process in processes] == [0] * len(warmup.PARTS)
+    assert len(processes) == len(warmup.groups(os.cpu_count() or 1))
+    assert [process.returncode for process in processes] == [0] * len(processes)
+
+
+@pytest.mark.parametrize("cores", [1, 2, 3, 4, 5, 8])
+def test_every_part_is_compiled_once_whatever_the_cores(cores):
+    groups = warmup.groups(cores)
+    assert sorted(part for group in groups for part in group) == sorted(warmup.PARTS)
+    assert len(groups) == min(cores, len(warmup.PARTS)) or (1 < cores < len(warmup.PARTS) and len(groups) == 2)

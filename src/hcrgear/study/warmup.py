@@ -3,20 +3,22 @@
 The kernels are compiled on first use and kept in numba's cache (``cache=True``: index files
 ``*.nbi`` in the ``__pycache__`` folders next to the installed modules, or a per-user folder where
 those are not writable). The first ``hcrgear study`` after an install would compile them one after
-the other, in the middle of its run (about 210 s of CPU on the 2-core machine, a third of it the
-pairs model's batch kernel). :func:`start` runs each part of :func:`compile_kernels` in a child
-process of its own instead (:data:`PARTS`), so that the compilation overlaps the geometry and the
-wear calibration and fills every core, and :func:`finish` waits for them before the dynamics start:
-the study then loads the compiled kernels from the cache. Nothing is started when the cache already
-holds them (:func:`kernels_cached`).
+the other, in the middle of its run. :func:`start` runs the parts of :func:`compile_kernels`
+(:data:`PARTS`) in child processes instead, one per core (:func:`groups`), so that the compilation
+overlaps the geometry and the wear calibration and fills every core, and :func:`finish` waits for
+them before the dynamics start: the study then loads the compiled kernels from the cache. Nothing is
+started when the cache already holds them (:func:`kernels_cached`).
 
-Measured on the 2-core machine, on a fresh cache: the four parts one after the other take 213 s,
-and in four processes at once 128 s (``seed`` 47 s, ``pairs-batch`` 98 s, ``pairs-verdict`` 116 s,
-``pairs-continuation`` 127 s).
+Measured on the 2-core machine, on a fresh cache: the two processes of :func:`groups` take 157 s;
+the five parts in five processes at once 224 s (the kernels that several parts call are compiled in
+each, and five processes share two cores). Before the pairs model's batch kernel and the Lyapunov
+lanes joined the warm-up, one process compiled the rest in 149 s and the study the batch kernel
+itself (64 s).
 """
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -30,8 +32,8 @@ KERNELS = (("dynamics", "kernels.rk4_lanes"), ("dynamics", "kernels.rk4_trajecto
            ("analysis", "lyapunov._pairs_lanes.locals.kernel"), ("analysis", "poincare._leaders"))
 """(subpackage, module.function) of the kernels a study compiles (their cache index files are checked)."""
 
-PARTS = ("seed", "pairs-continuation", "pairs-verdict", "pairs-batch", "pairs-lyapunov")
-"""The parts of :func:`compile_kernels`, each compiled in its own process by :func:`start`."""
+PARTS = ("seed", "pairs-verdict", "pairs-continuation", "pairs-batch", "pairs-lyapunov")
+"""The parts of :func:`compile_kernels` (:func:`start` runs them in :func:`groups`)."""
 
 
 def kernels_cached() -> bool:
@@ -86,14 +88,25 @@ def compile_kernels(part: str | None = None) -> None:
             lyapunov_batch(stiffness, sweep, 2, 16, 1)
 
 
+def groups(cores: int) -> tuple[tuple[str, ...], ...]:
+    """The parts of :data:`PARTS` for each compiling process on ``cores`` cores: one process per part
+    when there are cores for all, else two about equal halves (the seed model, the pairs verdict and
+    continuation; the pairs batch and Lyapunov lanes), or all in one process on a single core."""
+    if cores >= len(PARTS):
+        return tuple((part,) for part in PARTS)
+    if cores == 1:
+        return (PARTS,)
+    return PARTS[:3], PARTS[3:]
+
+
 def start() -> list[subprocess.Popen]:
-    """Start each part of :func:`compile_kernels` in a child process unless the kernels are cached; the
-    processes (none when cached)."""
+    """Start the parts of :func:`compile_kernels` in child processes (:func:`groups` of this machine's
+    cores) unless the kernels are cached; the processes (none when cached)."""
     if kernels_cached():
         return []
-    return [subprocess.Popen([sys.executable, "-c",
-                              f"from hcrgear.study.warmup import compile_kernels; compile_kernels({part!r})"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for part in PARTS]
+    code = "from hcrgear.study.warmup import compile_kernels\nfor part in {!r}: compile_kernels(part)"
+    return [subprocess.Popen([sys.executable, "-c", code.format(group)], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL) for group in groups(os.cpu_count() or 1)]
 
 
 def finish(processes: list[subprocess.Popen]) -> None:
@@ -102,4 +115,4 @@ def finish(processes: list[subprocess.Popen]) -> None:
         process.wait()
 
 
-__all__ = ["KERNELS", "PARTS", "compile_kernels", "finish", "kernels_cached", "start"]
+__all__ = ["KERNELS", "PARTS", "compile_kernels", "finish", "groups", "kernels_cached", "start"]
