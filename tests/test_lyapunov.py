@@ -3,11 +3,15 @@
 import numpy as np
 import pytest
 
+from hcrgear.analysis import lyapunov
+from hcrgear.analysis.lyapunov import (
+    lorenz_exponents,
+    lyapunov_batch,
+    lyapunov_exponents,
+)
 from hcrgear.dynamics import DynamicParameters, parameter_sweep
 from hcrgear.errors import DivergenceError
 from hcrgear.gears.periodic import PeriodicStiffness
-from hcrgear.analysis import lyapunov
-from hcrgear.analysis.lyapunov import lorenz_exponents, lyapunov_batch, lyapunov_exponents
 
 SQUARE = PeriodicStiffness.rectangular(1.1, 0.9, 0.25)
 
@@ -87,10 +91,10 @@ def test_lanes_equal_the_one_item_loop_bit_for_bit(model, mean_force):
     by item in Benettin's loop: the same logs and Poincare sections, bit for bit, on the 1e7 wear state
     (seed: K = sum K_j; pairs: K_j and e_j) at light load (contact loss, kinks crossed every period) and
     at the heavier load, with a part-filled last block and an item that starts on a kink."""
+    from numba import get_num_threads
     from worn_meshes import pair_mesh, wear_run
 
     from hcrgear.dynamics.kernels import MAX_LANES, PAIRS_LANES
-    from numba import get_num_threads
 
     _, result, mean, _ = wear_run()
     mesh = pair_mesh(1e7) if model == "pairs" else result.state(1e7).mesh.excitation(mean)

@@ -10,14 +10,17 @@ from hcrgear.study import warmup
 def test_the_cache_check_reads_the_index_files(tmp_path, monkeypatch):
     monkeypatch.setattr(warmup, "_PACKAGE", tmp_path)
     assert not warmup.kernels_cached()
-    for sub, name in warmup.KERNELS[:-1]:
+    kernels = [kernel for part in warmup.PARTS for kernel in warmup.KERNELS[part]]
+    for sub, name in kernels[:-1]:
         (tmp_path / sub / "__pycache__").mkdir(parents=True, exist_ok=True)
         (tmp_path / sub / "__pycache__" / f"{name}-71.py311.nbi").write_bytes(b"")
     assert not warmup.kernels_cached()  # one kernel is still missing
-    sub, name = warmup.KERNELS[-1]
+    assert warmup.kernels_cached(warmup.PARTS[:3])  # but not one the parts without lanes need
+    assert warmup.start(12) == []  # a quick study: nothing to compile, no process
+    sub, name = kernels[-1]
     (tmp_path / sub / "__pycache__" / f"{name}-62.py311.nbi").write_bytes(b"")
     assert warmup.kernels_cached()
-    assert warmup.start() == []  # nothing to compile: no process
+    assert warmup.start(136) == []
 
 
 def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
@@ -28,15 +31,29 @@ def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
 
 def test_a_started_warm_up_finishes(monkeypatch):
     """One process per group of parts for this machine's cores, and every one of them succeeds."""
-    monkeypatch.setattr(warmup, "kernels_cached", lambda: False)
-    processes = warmup.start()
+    monkeypatch.setattr(warmup, "kernels_cached", lambda wanted: False)
+    processes = warmup.start(136)
     warmup.finish(processes)
-    assert len(processes) == len(warmup.groups(os.cpu_count() or 1))
+    assert len(processes) == len(warmup.groups(warmup.parts(136), os.cpu_count() or 1))
     assert [process.returncode for process in processes] == [0] * len(processes)
 
 
-@pytest.mark.parametrize("cores", [1, 2, 3, 4, 5, 8])
-def test_every_part_is_compiled_once_whatever_the_cores(cores):
-    groups = warmup.groups(cores)
-    assert sorted(part for group in groups for part in group) == sorted(warmup.PARTS)
-    assert len(groups) == min(cores, len(warmup.PARTS)) or (1 < cores < len(warmup.PARTS) and len(groups) == 2)
+def test_the_lanes_kernels_are_compiled_for_large_batches_only():
+    from numba import get_num_threads
+
+    from hcrgear.dynamics.kernels import MAX_LANES, PAIRS_LANES
+
+    threads = get_num_threads()
+    assert warmup.parts(12) == warmup.PARTS[:3]
+    assert warmup.parts(PAIRS_LANES * threads) == ("seed", "pairs-verdict", "pairs-continuation", "pairs-batch",
+                                                   "pairs-lyapunov")
+    assert warmup.parts(MAX_LANES * threads) == warmup.PARTS
+
+
+@pytest.mark.parametrize("cores", [1, 2, 3, 4, 6, 8])
+@pytest.mark.parametrize("items", [12, 136])
+def test_every_part_is_compiled_once_whatever_the_cores(cores, items):
+    wanted = warmup.parts(items)
+    groups = warmup.groups(wanted, cores)
+    assert sorted(part for group in groups for part in group) == sorted(wanted)
+    assert len(groups) == (len(wanted) if cores >= len(wanted) else min(cores, 2))

@@ -74,9 +74,9 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
-from typing import Sequence
 
 import numpy as np
 from numba import get_num_threads, njit, prange, types
@@ -94,14 +94,14 @@ from ..dynamics.kernels import (
     MAX_LANES,
     PAIRS_LANES,
     PAIRS_PASS_SLOTS,
+    SEED_MAP_ROWS,
+    pairs_idle,
     pairs_lane_pass,
     pairs_lane_rows,
     pairs_lane_table,
     pairs_pieces_inline,
     pairs_step,
     pairs_step_inlined,
-    pairs_idle,
-    SEED_MAP_ROWS,
     seed_frozen,
     seed_maps,
     seed_pieces,

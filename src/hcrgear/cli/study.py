@@ -142,7 +142,9 @@ def study_command(
             bar.update(task, completed=fraction, description=stage)
 
         progress("wear states (calibration of Archard's coefficient, or the calibration cache)", 0.0)
-        compiling = warmup.start()  # first run after an install: the kernels compile beside the calibration
+        # first run after an install: the kernels compile beside the calibration (the regime map's
+        # frequencies are the study's largest batch)
+        compiling = warmup.start(cfg.study.frequencies)
         try:
             wear = cached_wear_states(gear_pair(cfg.gears), cfg.gears, cfg.operating, cfg.wear, use_cache=not no_cache)
         finally:

@@ -9,11 +9,12 @@ overlaps the geometry and the wear calibration and fills every core, and :func:`
 them before the dynamics start: the study then loads the compiled kernels from the cache. Nothing is
 started when the cache already holds them (:func:`kernels_cached`).
 
-Measured on the 2-core machine, on a fresh cache: the two processes of :func:`groups` take 157 s;
-the five parts in five processes at once 224 s (the kernels that several parts call are compiled in
-each, and five processes share two cores). Before the pairs model's batch kernel and the Lyapunov
-lanes joined the warm-up, one process compiled the rest in 149 s and the study the batch kernel
-itself (64 s).
+Measured on the 2-core machine, on a fresh cache, each part in its own process one after the other
+(CPU seconds): seed 27, pairs-verdict 73, pairs-continuation 33, seed-lanes 7, pairs-batch 73,
+pairs-lyapunov 59. All six in the two processes of :func:`groups` took 157 s, in five processes at once
+224 s (the kernels that several parts call are compiled in each, and the processes share two cores).
+Before the lanes kernels joined the warm-up, one process compiled the first three parts in 149 s and
+the study compiled the pairs batch kernel itself (64 s).
 """
 
 from __future__ import annotations
@@ -24,21 +25,41 @@ import sys
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent.parent
-KERNELS = (("dynamics", "kernels.rk4_lanes"), ("dynamics", "kernels.rk4_trajectory"),
-           ("dynamics", "kernels._pairs_lanes_stepwise"), ("dynamics", "kernels.pairs_trajectory"),
-           ("dynamics", "kernels._pairs_tabulated.locals.kernel"),
-           ("analysis", "lyapunov._benettin_batch"), ("analysis", "lyapunov._benettin"),
-           ("analysis", "lyapunov._pairs_advance.locals.advance"), ("analysis", "lyapunov._seed_lanes"),
-           ("analysis", "lyapunov._pairs_lanes.locals.kernel"), ("analysis", "poincare._leaders"))
-"""(subpackage, module.function) of the kernels a study compiles (their cache index files are checked)."""
+PARTS = ("seed", "pairs-verdict", "pairs-continuation", "seed-lanes", "pairs-batch", "pairs-lyapunov")
+"""The parts of :func:`compile_kernels`; the last three serve batches of a full block of lanes for every
+thread only (:func:`parts`)."""
 
-PARTS = ("seed", "pairs-verdict", "pairs-continuation", "pairs-batch", "pairs-lyapunov")
-"""The parts of :func:`compile_kernels` (:func:`start` runs them in :func:`groups`)."""
+KERNELS = {
+    "seed": (("dynamics", "kernels.rk4_lanes"), ("dynamics", "kernels.rk4_trajectory"),
+             ("analysis", "lyapunov._benettin_batch"), ("analysis", "lyapunov._benettin"),
+             ("analysis", "poincare._leaders")),
+    "pairs-verdict": (("dynamics", "kernels.pairs_trajectory"), ("analysis", "lyapunov._pairs_advance.locals.advance")),
+    "pairs-continuation": (("dynamics", "kernels._pairs_lanes_stepwise"),),
+    "seed-lanes": (("analysis", "lyapunov._seed_lanes"),),
+    "pairs-batch": (("dynamics", "kernels._pairs_tabulated.locals.kernel"),),
+    "pairs-lyapunov": (("analysis", "lyapunov._pairs_lanes.locals.kernel"),),
+}
+"""(subpackage, module.function) of the kernels each part compiles (their cache index files are checked)."""
 
 
-def kernels_cached() -> bool:
-    """Whether numba's cache next to the modules holds an index of every kernel of :data:`KERNELS`."""
-    return all(any((_PACKAGE / sub / "__pycache__").glob(f"{name}-*.nbi")) for sub, name in KERNELS)
+def parts(items: int) -> tuple[str, ...]:
+    """The parts a study whose largest batch has ``items`` items needs: the lanes kernels only where a
+    batch gives every thread a full block (``hcrgear study --quick``, 12 frequencies, needs none)."""
+    from numba import get_num_threads
+
+    from ..dynamics.kernels import MAX_LANES, PAIRS_LANES
+
+    threads = get_num_threads()
+    lanes = {"seed-lanes": MAX_LANES * threads, "pairs-batch": PAIRS_LANES * threads,
+             "pairs-lyapunov": PAIRS_LANES * threads}
+    return tuple(part for part in PARTS if items >= lanes.get(part, 0))
+
+
+def kernels_cached(wanted: tuple[str, ...] = PARTS) -> bool:
+    """Whether numba's cache next to the modules holds an index of every kernel of the ``wanted`` parts
+    (:data:`KERNELS`)."""
+    return all(any((_PACKAGE / sub / "__pycache__").glob(f"{name}-*.nbi"))
+               for part in wanted for sub, name in KERNELS[part])
 
 
 def compile_kernels(part: str | None = None) -> None:
@@ -49,10 +70,10 @@ def compile_kernels(part: str | None = None) -> None:
       Lyapunov exponents) and one verdict (the single-trajectory RK4, the Benettin exponents, the
       Poincare clusters), with 100 mesh periods of 16 steps;
     * ``pairs-continuation`` and ``pairs-verdict``: the same for the pairs model;
-    * ``pairs-batch`` and ``pairs-lyapunov``: the pairs model's batch kernel of fresh starts
-      (:func:`hcrgear.dynamics.kernels.pairs_lanes`) and its Lyapunov exponents in lanes
-      (:func:`hcrgear.analysis.lyapunov.lyapunov_batch`), with a full block of lanes for every thread,
-      3 periods of 16 steps; ``seed`` also the seed model's exponents in lanes.
+    * ``seed-lanes``, ``pairs-batch`` and ``pairs-lyapunov``: the seed model's Lyapunov exponents in
+      lanes (:func:`hcrgear.analysis.lyapunov.lyapunov_batch`), the pairs model's batch kernel of
+      fresh starts (:func:`hcrgear.dynamics.kernels.pairs_lanes`) and its exponents in lanes, each
+      with a full block of lanes for every thread, 3 periods of 16 steps.
 
     The types are those of the study, so that the compiled signatures are the ones it loads. The pair
     mesh has three slots, the slot count of every pair with a contact ratio between 2 and 3 (the
@@ -80,33 +101,37 @@ def compile_kernels(part: str | None = None) -> None:
                                 steps_per_period=16, continuation=True)
         if name in ("seed", "pairs-verdict"):
             classify(stiffness, base, periods=100, transient_periods=0, max_periods=100, steps_per_period=16)
-        lanes = (MAX_LANES if name == "seed" else PAIRS_LANES) * get_num_threads()
+        lanes = (MAX_LANES if name == "seed-lanes" else PAIRS_LANES) * get_num_threads()
         sweep = parameter_sweep(base, "frequency", np.linspace(0.9, 1.1, lanes))
         if name == "pairs-batch":
             simulate_batch(pairs, sweep, 2, 16, 1)
-        if name in ("seed", "pairs-lyapunov"):
-            lyapunov_batch(stiffness, sweep, 2, 16, 1)
+        if name in ("seed-lanes", "pairs-lyapunov"):
+            lyapunov_batch(seed if name == "seed-lanes" else pairs, sweep, 2, 16, 1)
 
 
-def groups(cores: int) -> tuple[tuple[str, ...], ...]:
-    """The parts of :data:`PARTS` for each compiling process on ``cores`` cores: one process per part
-    when there are cores for all, else two about equal halves (the seed model, the pairs verdict and
-    continuation; the pairs batch and Lyapunov lanes), or all in one process on a single core."""
-    if cores >= len(PARTS):
-        return tuple((part,) for part in PARTS)
+def groups(wanted: tuple[str, ...], cores: int) -> tuple[tuple[str, ...], ...]:
+    """The ``wanted`` parts for each compiling process on ``cores`` cores: one process per part when
+    there are cores for all, all in one on a single core, else two: the pairs model's batch and
+    Lyapunov lanes (or, without them, its verdict) in one, the rest in the other. Parts that share
+    kernels stay together where they can (a kernel that two processes call is compiled in both)."""
+    if cores >= len(wanted):
+        return tuple((part,) for part in wanted)
     if cores == 1:
-        return (PARTS,)
-    return PARTS[:3], PARTS[3:]
+        return (wanted,)
+    lanes = tuple(part for part in wanted if part in ("pairs-batch", "pairs-lyapunov")) or ("pairs-verdict",)
+    return tuple(part for part in wanted if part not in lanes), lanes
 
 
-def start() -> list[subprocess.Popen]:
-    """Start the parts of :func:`compile_kernels` in child processes (:func:`groups` of this machine's
-    cores) unless the kernels are cached; the processes (none when cached)."""
-    if kernels_cached():
+def start(items: int) -> list[subprocess.Popen]:
+    """Start the :func:`parts` of :func:`compile_kernels` that a study whose largest batch has ``items``
+    items needs, in child processes (:func:`groups` for this machine's cores), unless the kernels are
+    cached; the processes (none when cached)."""
+    wanted = parts(items)
+    if kernels_cached(wanted):
         return []
     code = "from hcrgear.study.warmup import compile_kernels\nfor part in {!r}: compile_kernels(part)"
     return [subprocess.Popen([sys.executable, "-c", code.format(group)], stdout=subprocess.DEVNULL,
-                             stderr=subprocess.DEVNULL) for group in groups(os.cpu_count() or 1)]
+                             stderr=subprocess.DEVNULL) for group in groups(wanted, os.cpu_count() or 1)]
 
 
 def finish(processes: list[subprocess.Popen]) -> None:
@@ -115,4 +140,4 @@ def finish(processes: list[subprocess.Popen]) -> None:
         process.wait()
 
 
-__all__ = ["KERNELS", "PARTS", "compile_kernels", "finish", "groups", "kernels_cached", "start"]
+__all__ = ["KERNELS", "PARTS", "compile_kernels", "finish", "groups", "kernels_cached", "parts", "start"]
