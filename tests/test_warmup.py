@@ -16,11 +16,11 @@ def test_the_cache_check_reads_the_index_files(tmp_path, monkeypatch):
         (tmp_path / sub / "__pycache__" / f"{name}-71.py311.nbi").write_bytes(b"")
     assert not warmup.kernels_cached()  # one kernel is still missing
     assert warmup.kernels_cached(warmup.PARTS[:3])  # but not one the parts without lanes need
-    assert warmup.start(12) == []  # a quick study: nothing to compile, no process
+    assert warmup.start(12) == []  # small batches: nothing to compile, no process
     sub, name = kernels[-1]
     (tmp_path / sub / "__pycache__" / f"{name}-62.py311.nbi").write_bytes(b"")
     assert warmup.kernels_cached()
-    assert warmup.start(136) == []
+    assert warmup.start(1088, 1088) == []
 
 
 def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
@@ -32,9 +32,9 @@ def test_the_warm_up_compiles_what_a_study_loads(tmp_path, monkeypatch):
 def test_a_started_warm_up_finishes(monkeypatch):
     """One process per group of parts for this machine's cores, and every one of them succeeds."""
     monkeypatch.setattr(warmup, "kernels_cached", lambda wanted: False)
-    processes = warmup.start(136)
+    processes = warmup.start(1088, 1088)
     warmup.finish(processes)
-    assert len(processes) == len(warmup.groups(warmup.parts(136), os.cpu_count() or 1))
+    assert len(processes) == len(warmup.groups(warmup.PARTS, os.cpu_count() or 1))
     assert [process.returncode for process in processes] == [0] * len(processes)
 
 
@@ -44,16 +44,16 @@ def test_the_lanes_kernels_are_compiled_for_large_batches_only():
     from hcrgear.dynamics.kernels import MAX_LANES, PAIRS_LANES
 
     threads = get_num_threads()
-    assert warmup.parts(12) == warmup.PARTS[:3]
-    assert warmup.parts(PAIRS_LANES * threads) == ("seed", "pairs-verdict", "pairs-continuation", "pairs-batch",
-                                                   "pairs-lyapunov")
-    assert warmup.parts(MAX_LANES * threads) == warmup.PARTS
+    assert warmup.parts(12, 12) == warmup.PARTS[:3]
+    assert warmup.parts(PAIRS_LANES * threads) == (*warmup.PARTS[:3], "pairs-lyapunov")
+    assert warmup.parts(MAX_LANES * threads) == (*warmup.PARTS[:3], "seed-lanes", "pairs-lyapunov")
+    assert warmup.parts(MAX_LANES * threads, PAIRS_LANES * threads) == warmup.PARTS
 
 
 @pytest.mark.parametrize("cores", [1, 2, 3, 4, 6, 8])
-@pytest.mark.parametrize("items", [12, 136])
+@pytest.mark.parametrize("items", [(12, 0), (96, 0), (1088, 1088)])
 def test_every_part_is_compiled_once_whatever_the_cores(cores, items):
-    wanted = warmup.parts(items)
+    wanted = warmup.parts(*items)
     groups = warmup.groups(wanted, cores)
     assert sorted(part for group in groups for part in group) == sorted(wanted)
     assert len(groups) == (len(wanted) if cores >= len(wanted) else min(cores, 2))

@@ -142,9 +142,11 @@ def study_command(
             bar.update(task, completed=fraction, description=stage)
 
         progress("wear states (calibration of Archard's coefficient, or the calibration cache)", 0.0)
-        # first run after an install: the kernels compile beside the calibration (the regime map's
-        # frequencies are the study's largest batch)
-        compiling = warmup.start(cfg.study.frequencies)
+        # first run after an install: the kernels compile beside the calibration; the study's largest
+        # batches are the regime map's (its frequencies x 2 loads x the wear states), of fresh starts only
+        # where points are judged again on longer records or searched
+        items = cfg.study.frequencies * 2 * len(cfg.wear.cycles)
+        compiling = warmup.start(items, items if cfg.study.extensions or cfg.study.search != "off" else 0)
         try:
             wear = cached_wear_states(gear_pair(cfg.gears), cfg.gears, cfg.operating, cfg.wear, use_cache=not no_cache)
         finally:

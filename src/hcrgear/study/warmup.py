@@ -26,7 +26,7 @@ from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent.parent
 PARTS = ("seed", "pairs-verdict", "pairs-continuation", "seed-lanes", "pairs-batch", "pairs-lyapunov")
-"""The parts of :func:`compile_kernels`; the last three serve batches of a full block of lanes for every
+"""The parts of :func:`compile_kernels`; the last three serve batches with a full block of lanes for every
 thread only (:func:`parts`)."""
 
 KERNELS = {
@@ -42,17 +42,19 @@ KERNELS = {
 """(subpackage, module.function) of the kernels each part compiles (their cache index files are checked)."""
 
 
-def parts(items: int) -> tuple[str, ...]:
-    """The parts a study whose largest batch has ``items`` items needs: the lanes kernels only where a
-    batch gives every thread a full block (``hcrgear study --quick``, 12 frequencies, needs none)."""
+def parts(lyapunov_items: int, fresh_items: int = 0) -> tuple[str, ...]:
+    """The parts a study needs whose largest Lyapunov batch has ``lyapunov_items`` items and whose
+    largest batch of fresh starts ``fresh_items``: each lanes kernel only where such a batch gives every
+    thread a full block (``hcrgear study --quick``: 96 items of Lyapunov exponents, and its trajectories
+    in continuation chains only, so no pairs batch kernel)."""
     from numba import get_num_threads
 
     from ..dynamics.kernels import MAX_LANES, PAIRS_LANES
 
     threads = get_num_threads()
-    lanes = {"seed-lanes": MAX_LANES * threads, "pairs-batch": PAIRS_LANES * threads,
-             "pairs-lyapunov": PAIRS_LANES * threads}
-    return tuple(part for part in PARTS if items >= lanes.get(part, 0))
+    items = {"seed-lanes": (lyapunov_items, MAX_LANES), "pairs-batch": (fresh_items, PAIRS_LANES),
+             "pairs-lyapunov": (lyapunov_items, PAIRS_LANES)}
+    return tuple(part for part in PARTS if part not in items or items[part][0] >= items[part][1] * threads)
 
 
 def kernels_cached(wanted: tuple[str, ...] = PARTS) -> bool:
@@ -122,11 +124,11 @@ def groups(wanted: tuple[str, ...], cores: int) -> tuple[tuple[str, ...], ...]:
     return tuple(part for part in wanted if part not in lanes), lanes
 
 
-def start(items: int) -> list[subprocess.Popen]:
-    """Start the :func:`parts` of :func:`compile_kernels` that a study whose largest batch has ``items``
-    items needs, in child processes (:func:`groups` for this machine's cores), unless the kernels are
-    cached; the processes (none when cached)."""
-    wanted = parts(items)
+def start(lyapunov_items: int, fresh_items: int = 0) -> list[subprocess.Popen]:
+    """Start the :func:`parts` of :func:`compile_kernels` that a study needs (its largest batches, as
+    :func:`parts`), in child processes (:func:`groups` for this machine's cores), unless the kernels
+    are cached; the processes (none when cached)."""
+    wanted = parts(lyapunov_items, fresh_items)
     if kernels_cached(wanted):
         return []
     code = "from hcrgear.study.warmup import compile_kernels\nfor part in {!r}: compile_kernels(part)"
