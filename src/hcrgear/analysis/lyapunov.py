@@ -99,7 +99,7 @@ from ..dynamics.kernels import (
     pairs_lane_pass,
     pairs_lane_rows,
     pairs_lane_table,
-    pairs_pieces_inline,
+    pairs_pieces,
     pairs_step,
     pairs_step_inlined,
     seed_frozen,
@@ -467,7 +467,8 @@ def _pairs_lanes(slots: int):
     the pairs batch (:func:`hcrgear.dynamics.kernels.pairs_lanes`: every branch's step map tabulated at
     item load, one vectorised pass per step, :func:`~hcrgear.dynamics.kernels.pairs_lane_pass`) with
     the two tangent vectors of every lane advanced by the step's tangent map, the near lanes cut at
-    their kinks with their tangents (:func:`~hcrgear.dynamics.kernels.pairs_pieces`), and the
+    their kinks with their tangents (:func:`~hcrgear.dynamics.kernels.pairs_pieces`, called: inlined
+    it compiled in 59 s instead of 37 s on a fresh cache, at the same speed), and the
     renormalisations of :func:`_pairs_advance` and :func:`_benettin`, lane by lane, in the same
     order. Each item's state, section and logs are then those of :func:`_benettin` with
     :func:`_pairs_advance` bit for bit (the sign of a zero aside). The blocks ``first, first + stride,
@@ -527,9 +528,9 @@ def _pairs_lanes(slots: int):
                             if flags[l] != 0.0:
                                 _cut_lane(t_, l, tangent, True)
                                 if flags[l] > 0.0:
-                                    x_[l], v_[l] = pairs_pieces_inline(xs[l], vs[l], x_[l], v_[l], a_[0, l], a_[1, l],
-                                                                       a_[2, l], a_[3, l], cb[l], bb[l], buf, j, l,
-                                                                       slots, tangent, True, int(flags[l]))
+                                    x_[l], v_[l] = pairs_pieces(xs[l], vs[l], x_[l], v_[l], a_[0, l], a_[1, l], a_[2, l],
+                                                                a_[3, l], cb[l], bb[l], buf, j, l, slots, tangent, True,
+                                                                int(flags[l]))
                                 else:
                                     x_[l], v_[l] = pairs_step(xs[l], vs[l], cb[l], bb[l], buf, j, l, slots, maps, keys,
                                                               tangent, True)

@@ -10,11 +10,9 @@ them before the dynamics start: the study then loads the compiled kernels from t
 started when the cache already holds them (:func:`kernels_cached`).
 
 Measured on the 2-core machine, on a fresh cache, each part in its own process one after the other
-(CPU seconds): seed 27, pairs-verdict 73, pairs-continuation 33, seed-lanes 7, pairs-batch 73,
-pairs-lyapunov 59. All six in the two processes of :func:`groups` took 157 s, in five processes at once
-224 s (the kernels that several parts call are compiled in each, and the processes share two cores).
-Before the lanes kernels joined the warm-up, one process compiled the first three parts in 149 s and
-the study compiled the pairs batch kernel itself (64 s).
+(CPU seconds): seed 31, pairs-verdict 77, pairs-continuation 33, seed-lanes 7, pairs-batch 69,
+pairs-lyapunov 37. Before the lanes kernels joined the warm-up, one process compiled the first three
+parts in 149 s and the study compiled the pairs batch kernel itself (64 s).
 """
 
 from __future__ import annotations
@@ -113,15 +111,17 @@ def compile_kernels(part: str | None = None) -> None:
 
 def groups(wanted: tuple[str, ...], cores: int) -> tuple[tuple[str, ...], ...]:
     """The ``wanted`` parts for each compiling process on ``cores`` cores: one process per part when
-    there are cores for all, all in one on a single core, else two: the pairs model's batch and
-    Lyapunov lanes (or, without them, its verdict) in one, the rest in the other. Parts that share
+    there are cores for all, all in one on a single core, else two of about the same cost (the CPU
+    seconds of the module docstring): the pairs model's batch and Lyapunov lanes in one, or without
+    the batch kernel its verdict and Lyapunov lanes, and the rest in the other. Parts that share
     kernels stay together where they can (a kernel that two processes call is compiled in both)."""
     if cores >= len(wanted):
         return tuple((part,) for part in wanted)
     if cores == 1:
         return (wanted,)
-    lanes = tuple(part for part in wanted if part in ("pairs-batch", "pairs-lyapunov")) or ("pairs-verdict",)
-    return tuple(part for part in wanted if part not in lanes), lanes
+    other = ("pairs-batch", "pairs-lyapunov") if "pairs-batch" in wanted else ("pairs-verdict", "pairs-lyapunov")
+    other = tuple(part for part in wanted if part in other)
+    return tuple(part for part in wanted if part not in other), other
 
 
 def start(lyapunov_items: int, fresh_items: int = 0) -> list[subprocess.Popen]:
