@@ -36,8 +36,8 @@ def measure() -> dict:
 
     models = dict(zip(("seed", "pairs"), meshes()))
     sweep = parameter_sweep(DynamicParameters(mean_force=0.04), "frequency", np.linspace(0.3, 3.0, VALUES))
-    for mesh in models.values():  # compile (or load the cache)
-        lyapunov_batch(mesh, sweep[:64], 2, 16, 1)
+    for mesh in models.values():  # compile (or load the cache): the measured call, untimed
+        lyapunov_batch(mesh, sweep, PERIODS, STEPS, TRANSIENT)
     best, exponents = {name: np.inf for name in models}, {}
     for _ in range(3):
         for name, mesh in models.items():

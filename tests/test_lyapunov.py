@@ -86,9 +86,9 @@ def test_lambda1_with_contact_loss_is_converged_at_the_default_steps(seed_pair):
 
 @pytest.mark.parametrize("model", ["seed", "pairs"])
 @pytest.mark.parametrize("mean_force", [0.04, 0.1])
-def test_lanes_equal_the_one_item_loop_bit_for_bit(model, mean_force):
-    """A batch with a full block of lanes for every thread runs in the lanes kernels, a small batch item
-    by item in Benettin's loop: the same logs and Poincare sections, bit for bit, on the 1e7 wear state
+def test_lanes_equal_the_one_item_loop_bit_for_bit(model, mean_force, monkeypatch):
+    """A batch with a full block of lanes for every thread (and enough steps) runs in the lanes kernels,
+    a small batch item by item in Benettin's loop: the same logs and Poincare sections, bit for bit, on the 1e7 wear state
     (seed: K = sum K_j; pairs: K_j and e_j) at light load (contact loss, kinks crossed every period) and
     at the heavier load, with a part-filled last block and an item that starts on a kink."""
     from numba import get_num_threads
@@ -102,6 +102,7 @@ def test_lanes_equal_the_one_item_loop_bit_for_bit(model, mean_force):
     params = parameter_sweep(DynamicParameters(mean_force=mean_force), "frequency", np.linspace(0.3, 3.0, n))
     x0 = np.full(n, 0.2)
     x0[3] = params[3].half_backlash  # on the kink x = b at the start
+    monkeypatch.setattr(lyapunov, "LANES_MIN_STEPS", 0)  # a short run, in lanes all the same
     lanes = lyapunov_batch(mesh, params, periods=60, transient_periods=20, x0=x0, record_section=True)
     kernel = lyapunov._pairs_lanes(mesh.slots) if model == "pairs" else lyapunov._seed_lanes
     assert kernel.signatures  # the lanes kernel ran

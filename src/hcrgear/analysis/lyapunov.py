@@ -617,6 +617,22 @@ def _spectrum(logs: np.ndarray, interval: np.ndarray, renormalisations: int) -> 
                             time=time if time.ndim else float(time), renormalisations=renormalisations)
 
 
+LANES_MIN_STEPS = 10_000_000
+"""Item-steps (items x periods x steps per period) from which a batch runs in lanes
+(:func:`lanes_used`): the one-item loop takes about 0.5 s of CPU for them, the lanes kernels a quarter
+of that, and compiling the lanes kernels on a fresh cache 7 s (seed) and 37 s (pairs) once."""
+
+
+def lanes_used(n_items: int, periods: int, steps_per_period: int, slots: int) -> bool:
+    """Whether :func:`lyapunov_batch` runs ``n_items`` items of ``periods`` mesh periods (transient
+    included) in lanes (:func:`_seed_lanes`, :func:`_pairs_lanes`; ``slots``: the pairs model's slot
+    count, 0 for the seed model): with a full block of lanes for every thread and at least
+    :data:`LANES_MIN_STEPS` item-steps. Either way the exponents are the same bit for bit."""
+    lanes = PAIRS_LANES if slots else MAX_LANES
+    return (slots <= PAIRS_PASS_SLOTS and n_items >= lanes * get_num_threads()
+            and n_items * periods * steps_per_period >= LANES_MIN_STEPS)
+
+
 def lyapunov_batch(
     stiffness: PeriodicStiffness | PairMesh | Sequence[PeriodicStiffness] | Sequence[PairMesh],
     params: DynamicParameters | Sequence[DynamicParameters],
@@ -669,8 +685,7 @@ def lyapunov_batch(
     slots = table_slots(tables)
     sections = np.empty((n_items, periods if record_section else 0, 2))
     threads = get_num_threads()
-    lanes = PAIRS_LANES if slots else MAX_LANES
-    if slots <= PAIRS_PASS_SLOTS and n_items >= lanes * threads:  # a full block of lanes for every thread
+    if lanes_used(n_items, transient_periods + periods, steps_per_period, slots):
         kernel = _pairs_lanes(slots) if slots else _seed_lanes
         args = (tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs, status, sections)
         with ThreadPoolExecutor(threads) as pool:  # the items of the shares are disjoint

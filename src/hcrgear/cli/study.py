@@ -146,7 +146,8 @@ def study_command(
         # batches are the regime map's (its frequencies x 2 loads x the wear states), of fresh starts only
         # where points are judged again on longer records or searched
         items = cfg.study.frequencies * 2 * len(cfg.wear.cycles)
-        compiling = warmup.start(items, items if cfg.study.extensions or cfg.study.search != "off" else 0)
+        steps = (cfg.study.transient_periods + cfg.study.record_periods) * cfg.dynamics.steps_per_period
+        compiling = warmup.start(items, items if cfg.study.extensions or cfg.study.search != "off" else 0, steps)
         try:
             wear = cached_wear_states(gear_pair(cfg.gears), cfg.gears, cfg.operating, cfg.wear, use_cache=not no_cache)
         finally:

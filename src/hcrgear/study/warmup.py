@@ -40,19 +40,22 @@ KERNELS = {
 """(subpackage, module.function) of the kernels each part compiles (their cache index files are checked)."""
 
 
-def parts(lyapunov_items: int, fresh_items: int = 0) -> tuple[str, ...]:
-    """The parts a study needs whose largest Lyapunov batch has ``lyapunov_items`` items and whose
-    largest batch of fresh starts ``fresh_items``: each lanes kernel only where such a batch gives every
-    thread a full block (``hcrgear study --quick``: 96 items of Lyapunov exponents, and its trajectories
-    in continuation chains only, so no pairs batch kernel)."""
+def parts(lyapunov_items: int, fresh_items: int = 0, steps: int = 0) -> tuple[str, ...]:
+    """The parts a study needs whose largest Lyapunov batch has ``lyapunov_items`` items of ``steps``
+    RK4 steps each (periods x steps per period) and whose largest batch of fresh starts
+    ``fresh_items`` items: the Lyapunov lanes where :func:`hcrgear.analysis.lyapunov.lanes_used`
+    says so, the pairs batch kernel where a batch gives every thread a full block (``hcrgear study
+    --quick``: 96 items of 328 x 128 steps, too few for the lanes, and its trajectories in
+    continuation chains only: none)."""
     from numba import get_num_threads
 
-    from ..dynamics.kernels import MAX_LANES, PAIRS_LANES
+    from ..analysis.lyapunov import lanes_used
+    from ..dynamics.kernels import PAIRS_LANES
 
-    threads = get_num_threads()
-    items = {"seed-lanes": (lyapunov_items, MAX_LANES), "pairs-batch": (fresh_items, PAIRS_LANES),
-             "pairs-lyapunov": (lyapunov_items, PAIRS_LANES)}
-    return tuple(part for part in PARTS if part not in items or items[part][0] >= items[part][1] * threads)
+    wanted = {"seed-lanes": lanes_used(lyapunov_items, steps, 1, 0),
+              "pairs-batch": fresh_items >= PAIRS_LANES * get_num_threads(),
+              "pairs-lyapunov": lanes_used(lyapunov_items, steps, 1, 3)}
+    return tuple(part for part in PARTS if wanted.get(part, True))
 
 
 def kernels_cached(wanted: tuple[str, ...] = PARTS) -> bool:
@@ -73,7 +76,7 @@ def compile_kernels(part: str | None = None) -> None:
     * ``seed-lanes``, ``pairs-batch`` and ``pairs-lyapunov``: the seed model's Lyapunov exponents in
       lanes (:func:`hcrgear.analysis.lyapunov.lyapunov_batch`), the pairs model's batch kernel of
       fresh starts (:func:`hcrgear.dynamics.kernels.pairs_lanes`) and its exponents in lanes, each
-      with a full block of lanes for every thread, 3 periods of 16 steps.
+      with a full block of lanes for every thread (the exponents with just the steps the lanes need).
 
     The types are those of the study, so that the compiled signatures are the ones it loads. The pair
     mesh has three slots, the slot count of every pair with a contact ratio between 2 and 3 (the
@@ -84,7 +87,7 @@ def compile_kernels(part: str | None = None) -> None:
     from numba import get_num_threads
 
     from ..analysis.bifurcation import bifurcation_diagram
-    from ..analysis.lyapunov import lyapunov_batch
+    from ..analysis.lyapunov import LANES_MIN_STEPS, lyapunov_batch
     from ..analysis.verdict import classify
     from ..dynamics import DynamicParameters, parameter_sweep, simulate_batch
     from ..dynamics.kernels import MAX_LANES, PAIRS_LANES
@@ -105,8 +108,9 @@ def compile_kernels(part: str | None = None) -> None:
         sweep = parameter_sweep(base, "frequency", np.linspace(0.9, 1.1, lanes))
         if name == "pairs-batch":
             simulate_batch(pairs, sweep, 2, 16, 1)
-        if name in ("seed-lanes", "pairs-lyapunov"):
-            lyapunov_batch(seed if name == "seed-lanes" else pairs, sweep, 2, 16, 1)
+        if name in ("seed-lanes", "pairs-lyapunov"):  # just enough steps for the lanes (a fraction of a second)
+            periods = -(-LANES_MIN_STEPS // (lanes * 16))
+            lyapunov_batch(seed if name == "seed-lanes" else pairs, sweep, periods, 16, 0)
 
 
 def groups(wanted: tuple[str, ...], cores: int) -> tuple[tuple[str, ...], ...]:
@@ -124,11 +128,11 @@ def groups(wanted: tuple[str, ...], cores: int) -> tuple[tuple[str, ...], ...]:
     return tuple(part for part in wanted if part not in other), other
 
 
-def start(lyapunov_items: int, fresh_items: int = 0) -> list[subprocess.Popen]:
+def start(lyapunov_items: int, fresh_items: int = 0, steps: int = 0) -> list[subprocess.Popen]:
     """Start the :func:`parts` of :func:`compile_kernels` that a study needs (its largest batches, as
     :func:`parts`), in child processes (:func:`groups` for this machine's cores), unless the kernels
     are cached; the processes (none when cached)."""
-    wanted = parts(lyapunov_items, fresh_items)
+    wanted = parts(lyapunov_items, fresh_items, steps)
     if kernels_cached(wanted):
         return []
     code = "from hcrgear.study.warmup import compile_kernels\nfor part in {!r}: compile_kernels(part)"
