@@ -18,12 +18,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
-from _baseline import ROOT, run, source
+from _baseline import alternate
 from bench_pairs import VALUES, meshes
 
 STEPS, TRANSIENT, PERIODS = 128, 100, 300
@@ -66,12 +64,7 @@ def main() -> None:
     if not args.before:
         report("this tree", measure())
         return
-    with tempfile.TemporaryDirectory(prefix="hcrgear-bench-lyapunov-") as tmp:
-        trees = {"this tree": ROOT / "src", args.before: source(args.before, Path(tmp))}
-        rounds = {label: [] for label in trees}
-        for _ in range(2):
-            for label, src in trees.items():
-                rounds[label].append(json.loads(run(src, [__file__, "--json"], ROOT)[1].splitlines()[-1]))
+    rounds = alternate(__file__, args.before)
     best = {label: {key: min(r[key] for r in runs) for key in ("seed", "pairs")} for label, runs in rounds.items()}
     for label, result in best.items():
         report(label, result)

@@ -95,11 +95,12 @@ from ..dynamics.kernels import (
     PAIRS_LANES,
     PAIRS_PASS_SLOTS,
     SEED_MAP_ROWS,
+    pairs_block,
     pairs_idle,
     pairs_lane_pass,
-    pairs_lane_rows,
-    pairs_lane_table,
+    pairs_load,
     pairs_pieces,
+    pairs_retire,
     pairs_step,
     pairs_step_inlined,
     seed_frozen,
@@ -363,6 +364,51 @@ def _end_of_period_lanes(t, g, logs, lanes, accumulate):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def _tangent_block(lanes):
+    """The tangent work arrays of a block: every lane's step tangent map ``a`` (4 rows), its tangent
+    vectors ``t`` (``Q00, Q01, Q10, Q11``; the identity), their growth ``g`` within a period and the
+    accumulated logs ``lg`` (2 rows each), and a 2 x 2 ``tangent`` for a lane's cut."""
+    t = np.zeros((4, lanes))
+    t[0, :] = 1.0
+    t[3, :] = 1.0
+    return np.zeros((4, lanes)), t, np.ones((2, lanes)), np.zeros((2, lanes)), np.empty((2, 2))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _record_sections(sections, items, x_, v_, k, lanes):
+    """Every busy lane's state into its item's section at averaged interval ``k``."""
+    for l in range(lanes):
+        if items[l] >= 0:
+            sections[items[l], k, 0] = x_[l]
+            sections[items[l], k, 1] = v_[l]
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _close_interval(t, lg, items, x_, v_, bound, status, i, lanes, accumulate):
+    """The end of interval ``i`` (after :func:`_end_of_period_lanes`): every busy lane whose state left
+    ``bound`` gets ``status = i`` and leaves its item (the lane to be retired by the caller: returns the
+    bits of those lanes); then Gram-Schmidt on every lane (:func:`_gram_schmidt_lane`)."""
+    retired = 0
+    for l in range(lanes):
+        if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
+            status[items[l]] = i
+            items[l] = -1
+            t[0, l], t[1, l], t[2, l], t[3, l] = 1.0, 0.0, 0.0, 1.0
+            retired |= 1 << l
+    for l in range(lanes):
+        _gram_schmidt_lane(t, lg, l, accumulate)
+    return retired
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _store_logs(logs, items, lg, lanes):
+    for l in range(lanes):
+        if items[l] >= 0:
+            logs[items[l], 0] = lg[0, l]
+            logs[items[l], 1] = lg[1, l]
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def _cut_lane(t, l, tangent, into):
     """Lane ``l``'s tangent vectors into the 2 x 2 ``tangent`` of a cut (``into``), or back."""
     if into:
@@ -395,15 +441,10 @@ def _seed_lanes(tables, coefficients, states, transient, intervals, bound, logs,
         xs = np.zeros(lanes)
         vs = np.zeros(lanes)
         flags = np.zeros(lanes)
-        a_ = np.zeros((4, lanes))
-        t_ = np.zeros((4, lanes))
-        g_ = np.ones((2, lanes))
-        lg = np.zeros((2, lanes))
-        tangent = np.empty((2, 2))
+        a_, t_, g_, lg, tangent = _tangent_block(lanes)
         items = np.full(lanes, -1)
         for l in range(lanes):
             item = blk * lanes + l
-            t_[0, l], t_[3, l] = 1.0, 1.0
             if item < n_items:
                 items[l] = item
                 for j in range(n):
@@ -416,10 +457,7 @@ def _seed_lanes(tables, coefficients, states, transient, intervals, bound, logs,
         for i in range(transient + intervals):
             accumulate = i >= transient
             if record and accumulate:
-                for l in range(lanes):
-                    if items[l] >= 0:
-                        sections[items[l], i - transient, 0] = x_[l]
-                        sections[items[l], i - transient, 1] = v_[l]
+                _record_sections(sections, items, x_, v_, i - transient, lanes)
             g_[:, :] = 1.0
             for j in range(n):
                 n_near = 0
@@ -443,21 +481,14 @@ def _seed_lanes(tables, coefficients, states, transient, intervals, bound, logs,
                             _cut_lane(t_, l, tangent, False)
                 _within_period_lanes(j, t_, g_, lg, lanes, accumulate)
             _end_of_period_lanes(t_, g_, lg, lanes, accumulate)
+            retired = _close_interval(t_, lg, items, x_, v_, bound, status, i, lanes, accumulate)
             for l in range(lanes):
-                if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
-                    status[items[l]] = i
-                    items[l] = -1
+                if retired & (1 << l):
                     hs[:, l] = 0.0
                     seed_maps(idle, 0.0, 0.0, maps, l)
                     bb[l] = 1.0
                     x_[l], v_[l] = 0.0, 0.0
-                    t_[0, l], t_[1, l], t_[2, l], t_[3, l] = 1.0, 0.0, 0.0, 1.0
-            for l in range(lanes):
-                _gram_schmidt_lane(t_, lg, l, accumulate)
-        for l in range(lanes):
-            if items[l] >= 0:
-                logs[items[l], 0] = lg[0, l]
-                logs[items[l], 1] = lg[1, l]
+        _store_logs(logs, items, lg, lanes)
 
 
 @functools.cache
@@ -475,50 +506,27 @@ def _pairs_lanes(slots: int):
     ...`` run here; the kernel releases the GIL (:func:`lyapunov_batch` runs one share per thread).
     """
     lanes = PAIRS_LANES
-    lane_rows = pairs_lane_rows(slots)
 
     @njit(cache=True, fastmath=False, nogil=True)
     def kernel(tables, coefficients, states, transient, intervals, bound, logs, status, sections, first, stride):
         n_items, rows, n = tables.shape
         record = sections.shape[1] > 0
         for blk in range(first, (n_items + lanes - 1) // lanes, stride):
-            buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
-            steps = np.zeros((n, lane_rows * lanes))
-            maps = np.zeros((6, n, lanes))
-            keys = np.full((n, lanes), -1, dtype=np.int64)
-            cb = np.zeros(lanes)
-            bb = np.ones(lanes)
-            x_ = np.zeros(lanes)
-            v_ = np.zeros(lanes)
-            xs = np.zeros(lanes)
-            vs = np.zeros(lanes)
-            flags = np.zeros(lanes)
-            a_ = np.zeros((4, lanes))
-            t_ = np.zeros((4, lanes))  # the tangent vectors Q00, Q01, Q10, Q11 of every lane
-            g_ = np.ones((2, lanes))
-            lg = np.zeros((2, lanes))
-            tangent = np.empty((2, 2))
+            buf, steps, maps, keys, cb, bb, x_, v_, xs, vs, flags = pairs_block(lanes, n, rows, slots)
+            a_, t_, g_, lg, tangent = _tangent_block(lanes)
             items = np.full(lanes, -1)
             for l in range(lanes):
                 item = blk * lanes + l
-                t_[0, l], t_[3, l] = 1.0, 1.0
                 if item < n_items:
                     items[l] = item
-                    for r in range(rows):
-                        for j in range(n):
-                            buf[r, j, l] = tables[item, r, j]
-                    cb[l], bb[l] = coefficients[item, 0], coefficients[item, 1]
-                    pairs_lane_table(buf, cb[l], bb[l], slots, steps, l)
+                    pairs_load(tables, item, coefficients[item, 0], coefficients[item, 1], buf, steps, cb, bb, l, slots)
                     x_[l], v_[l] = states[item, 0], states[item, 1]
                 else:
                     pairs_idle(buf, steps, l, slots)
             for i in range(transient + intervals):
                 accumulate = i >= transient
                 if record and accumulate:
-                    for l in range(lanes):
-                        if items[l] >= 0:
-                            sections[items[l], i - transient, 0] = x_[l]
-                            sections[items[l], i - transient, 1] = v_[l]
+                    _record_sections(sections, items, x_, v_, i - transient, lanes)
                 g_[:, :] = 1.0
                 for j in range(n):
                     n_near = pairs_lane_pass(steps, j, lanes, slots, x_, v_, bb, xs, vs, flags, a_, True)
@@ -537,21 +545,11 @@ def _pairs_lanes(slots: int):
                                 _cut_lane(t_, l, tangent, False)
                     _within_period_lanes(j, t_, g_, lg, lanes, accumulate)
                 _end_of_period_lanes(t_, g_, lg, lanes, accumulate)
+                retired = _close_interval(t_, lg, items, x_, v_, bound, status, i, lanes, accumulate)
                 for l in range(lanes):
-                    if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
-                        status[items[l]] = i
-                        items[l] = -1
-                        bb[l] = 1.0
-                        pairs_idle(buf, steps, l, slots)
-                        keys[:, l] = -1
-                        x_[l], v_[l] = 0.0, 0.0
-                        t_[0, l], t_[1, l], t_[2, l], t_[3, l] = 1.0, 0.0, 0.0, 1.0
-                for l in range(lanes):
-                    _gram_schmidt_lane(t_, lg, l, accumulate)
-            for l in range(lanes):
-                if items[l] >= 0:
-                    logs[items[l], 0] = lg[0, l]
-                    logs[items[l], 1] = lg[1, l]
+                    if retired & (1 << l):
+                        pairs_retire(buf, steps, keys, bb, x_, v_, l, slots)
+            _store_logs(logs, items, lg, lanes)
 
     return kernel
 

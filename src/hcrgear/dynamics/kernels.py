@@ -1104,6 +1104,43 @@ def pairs_lane_pass(steps, j, lanes, slots, x_, v_, bb, xs, vs, flags, a_, with_
     return n_near
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def pairs_block(lanes, n, rows, slots):
+    """The work arrays of a block of ``lanes`` pairs lanes over ``n`` steps of a ``rows``-row step table:
+    ``buf[row, step, lane]`` (a lane's step column contiguous: the near lanes read it whole), the lane
+    step tables ``steps`` (:func:`pairs_lane_table`), the step-map cache ``maps, keys``
+    (:func:`pairs_frozen`), and per lane ``c``, ``b`` (1: an idle lane's dead zone), the state ``x, v``,
+    the frozen step's start ``xs, vs`` and ``flags`` (:func:`pairs_lane_pass`)."""
+    buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
+    steps = np.zeros((n, pairs_lane_rows(slots) * lanes))
+    maps = np.zeros((6, n, lanes))
+    keys = np.full((n, lanes), -1, dtype=np.int64)
+    return (buf, steps, maps, keys, np.zeros(lanes), np.ones(lanes), np.zeros(lanes), np.zeros(lanes),
+            np.zeros(lanes), np.zeros(lanes), np.zeros(lanes))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def pairs_load(tables, item, c, b, buf, steps, cb, bb, l, slots):
+    """Item ``item`` (its step table ``tables[item]``, damping ``c`` and half backlash ``b``) into lane
+    ``l`` of a block (:func:`pairs_block`), with its lane step table."""
+    for r in range(tables.shape[1]):
+        for j in range(tables.shape[2]):
+            buf[r, j, l] = tables[item, r, j]
+    cb[l] = c
+    bb[l] = b
+    pairs_lane_table(buf, c, b, slots, steps, l)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def pairs_retire(buf, steps, keys, bb, x_, v_, l, slots):
+    """Lane ``l`` idle from now on (its item diverged or is done): at rest in its dead zone."""
+    bb[l] = 1.0
+    pairs_idle(buf, steps, l, slots)
+    keys[:, l] = -1
+    x_[l] = 0.0
+    v_[l] = 0.0
+
+
 @functools.cache
 def _pairs_tabulated(slots: int):
     """The block kernel of :func:`pairs_lanes` for ``slots`` pair slots (1 to :data:`PAIRS_PASS_SLOTS`),
@@ -1140,7 +1177,6 @@ def _pairs_tabulated(slots: int):
     zero side distance and is always near) or not finite.
     """
     lanes = PAIRS_LANES
-    lane_rows = pairs_lane_rows(slots)
 
     @njit(cache=True, fastmath=False, nogil=True)
     def kernel(tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status,
@@ -1149,18 +1185,7 @@ def _pairs_tabulated(slots: int):
         rows, n = tables.shape[1], tables.shape[2]
         n_blocks = (n_lanes + lanes - 1) // lanes
         for blk in range(first, n_blocks, stride):
-            # buf[row, step, lane] with a lane's step column contiguous: the near lanes read it whole
-            buf = np.zeros((lanes, n, rows)).transpose((2, 1, 0))
-            steps = np.zeros((n, lane_rows * lanes))
-            maps = np.zeros((6, n, lanes))
-            keys = np.full((n, lanes), -1, dtype=np.int64)
-            cb = np.zeros(lanes)
-            bb = np.ones(lanes)
-            x_ = np.zeros(lanes)
-            v_ = np.zeros(lanes)
-            xs = np.zeros(lanes)
-            vs = np.zeros(lanes)
-            flags = np.zeros(lanes)
+            buf, steps, maps, keys, cb, bb, x_, v_, xs, vs, flags = pairs_block(lanes, n, rows, slots)
             unused = np.empty((2, 2))
             items = np.full(lanes, -1)
             for s in range(n_stages):
@@ -1170,12 +1195,7 @@ def _pairs_tabulated(slots: int):
                     items[l] = item
                     keys[:, l] = -1
                     if item >= 0:
-                        for r in range(rows):
-                            for j in range(n):
-                                buf[r, j, l] = tables[item, r, j]
-                        cb[l] = c[item]
-                        bb[l] = b[item]
-                        pairs_lane_table(buf, cb[l], bb[l], slots, steps, l)
+                        pairs_load(tables, item, c[item], b[item], buf, steps, cb, bb, l, slots)
                         if s == 0 or not continuation:
                             x_[l] = x0[item]
                             v_[l] = v0[item]
@@ -1205,11 +1225,7 @@ def _pairs_tabulated(slots: int):
                         if items[l] >= 0 and not (abs(x_[l]) < bound and abs(v_[l]) < bound):
                             status[items[l]] = p
                             items[l] = -1
-                            bb[l] = 1.0
-                            pairs_idle(buf, steps, l, slots)
-                            keys[:, l] = -1
-                            x_[l] = 0.0
-                            v_[l] = 0.0
+                            pairs_retire(buf, steps, keys, bb, x_, v_, l, slots)
                 for l in range(lanes):
                     if items[l] >= 0:
                         final[items[l], 0] = x_[l]
