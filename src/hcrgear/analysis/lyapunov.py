@@ -75,7 +75,6 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -103,6 +102,7 @@ from ..dynamics.kernels import (
     pairs_retire,
     pairs_step,
     pairs_step_inlined,
+    run_shares,
     seed_frozen,
     seed_maps,
     seed_pieces,
@@ -402,6 +402,7 @@ def _close_interval(t, lg, items, x_, v_, bound, status, i, lanes, accumulate):
 
 @njit(cache=True, fastmath=False, inline="always")
 def _store_logs(logs, items, lg, lanes):
+    """Every busy lane's accumulated logs into its item's row of ``logs``."""
     for l in range(lanes):
         if items[l] >= 0:
             logs[items[l], 0] = lg[0, l]
@@ -682,12 +683,9 @@ def lyapunov_batch(
     status = np.full(n_items, -1, dtype=np.int64)
     slots = table_slots(tables)
     sections = np.empty((n_items, periods if record_section else 0, 2))
-    threads = get_num_threads()
     if lanes_used(n_items, transient_periods + periods, steps_per_period, slots):
-        kernel = _pairs_lanes(slots) if slots else _seed_lanes
-        args = (tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs, status, sections)
-        with ThreadPoolExecutor(threads) as pool:  # the items of the shares are disjoint
-            list(pool.map(lambda first: kernel(*args, first, threads), range(threads)))
+        run_shares(_pairs_lanes(slots) if slots else _seed_lanes,
+                   (tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs, status, sections))
     else:
         advance = _pairs_advance(slots) if slots else _gear_advance
         _benettin_batch(advance, tables, coefficients, states, transient_periods, periods, DIVERGENCE_BOUND, logs,

@@ -1234,6 +1234,14 @@ def _pairs_tabulated(slots: int):
     return kernel
 
 
+def run_shares(kernel, args: tuple) -> None:
+    """``kernel(*args, first, stride)`` in one Python thread per numba thread, each thread running the
+    blocks ``first, first + stride, ...`` (a ``nogil`` block kernel whose shares touch disjoint items)."""
+    threads = get_num_threads()
+    with ThreadPoolExecutor(threads) as pool:
+        list(pool.map(lambda first: kernel(*args, first, threads), range(threads)))
+
+
 def pairs_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, periods, bound, poincare, final,
                 status) -> None:
     """:func:`rk4_lanes` for the pairs model (``tables[item]`` from :func:`pair_step_table`).
@@ -1246,12 +1254,9 @@ def pairs_lanes(tables, c, b, x0, v0, schedule, continuation, width, transient, 
     ``width``-lane blocks (:func:`_pairs_lanes_stepwise`). Either way each lane is
     :func:`pairs_trajectory` bit for bit.
     """
-    threads = get_num_threads()
-    if schedule.shape[0] >= PAIRS_LANES * threads and table_slots(tables) <= PAIRS_PASS_SLOTS:
-        kernel = _pairs_tabulated(table_slots(tables))
-        args = (tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status)
-        with ThreadPoolExecutor(threads) as pool:  # the items of the shares are disjoint
-            list(pool.map(lambda first: kernel(*args, first, threads), range(threads)))
+    if schedule.shape[0] >= PAIRS_LANES * get_num_threads() and table_slots(tables) <= PAIRS_PASS_SLOTS:
+        run_shares(_pairs_tabulated(table_slots(tables)),
+                   (tables, c, b, x0, v0, schedule, continuation, transient, periods, bound, poincare, final, status))
     else:
         _pairs_lanes_stepwise(tables, c, b, x0, v0, schedule, continuation, width, transient, periods, bound,
                               poincare, final, status)
